@@ -1,0 +1,111 @@
+//! Generates Rust bindings for Debian's MuJoCo 2.2.2 (`libmujoco-dev`) and links `libmujoco`.
+//!
+//! `MUJOCO_PREFIX` points at another install prefix (headers in `$MUJOCO_PREFIX/include/mujoco`,
+//! library in `$MUJOCO_PREFIX/lib`); without it the Debian locations are used. Debian ships no
+//! pkg-config file for MuJoCo, so none is consulted.
+
+use std::env;
+use std::path::PathBuf;
+
+const INSTALL_HINT: &str = "install the Debian packages libmujoco-dev and libclang-dev \
+(apt-get install -y libmujoco-dev libclang-dev), or set MUJOCO_PREFIX to another MuJoCo 2.2 prefix";
+
+fn main() {
+    println!("cargo:rerun-if-env-changed=MUJOCO_PREFIX");
+    println!("cargo:rerun-if-changed=build.rs");
+
+    let prefix = env::var_os("MUJOCO_PREFIX").map(PathBuf::from);
+    let include_dir = prefix
+        .as_ref()
+        .map_or_else(|| PathBuf::from("/usr/include"), |p| p.join("include"));
+    let header = include_dir.join("mujoco").join("mujoco.h");
+    if !header.is_file() {
+        fail(&format!(
+            "MuJoCo header {} not found: {INSTALL_HINT}",
+            header.display()
+        ));
+    }
+    println!("cargo:rerun-if-changed={}", header.display());
+
+    if let Some(p) = &prefix {
+        println!("cargo:rustc-link-search=native={}", p.join("lib").display());
+    }
+    println!("cargo:rustc-link-lib=dylib=mujoco");
+
+    if let Err(e) = clang_sys_probe() {
+        fail(&format!(
+            "libclang is needed to generate the MuJoCo bindings ({e}): {INSTALL_HINT}"
+        ));
+    }
+
+    let bindings = bindgen::Builder::default()
+        .header(header.to_string_lossy())
+        .clang_arg(format!("-I{}", include_dir.display()))
+        .clang_arg(format!("-I{}", include_dir.join("mujoco").display()))
+        .allowlist_function("mj_.*")
+        .allowlist_function("mju_.*")
+        .allowlist_type("mj.*")
+        .allowlist_var("mj.*")
+        .allowlist_var("mju_.*")
+        .derive_default(true)
+        .layout_tests(false)
+        .generate_comments(false)
+        .parse_callbacks(Box::new(bindgen::CargoCallbacks::new()))
+        .generate();
+    let bindings = match bindings {
+        Ok(b) => b,
+        Err(e) => fail(&format!(
+            "bindgen could not parse {} ({e}): {INSTALL_HINT}",
+            header.display()
+        )),
+    };
+    let out = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"))
+        .join("mujoco_bindings.rs");
+    if let Err(e) = bindings.write_to_file(&out) {
+        fail(&format!("cannot write {}: {e}", out.display()));
+    }
+}
+
+/// bindgen panics with a long message when libclang is absent; look for it first so the user sees
+/// one line instead. Only `libclang.so*` and `libclang-N.so*` count: `libclang-cpp` is another
+/// library and does not serve bindgen.
+fn clang_sys_probe() -> Result<(), String> {
+    if env::var_os("LIBCLANG_PATH").is_some() {
+        return Ok(());
+    }
+    let mut dirs = vec![
+        PathBuf::from("/usr/lib/x86_64-linux-gnu"),
+        PathBuf::from("/usr/lib"),
+    ];
+    if let Ok(entries) = std::fs::read_dir("/usr/lib") {
+        for e in entries.flatten() {
+            if e.file_name().to_string_lossy().starts_with("llvm-") {
+                dirs.push(e.path().join("lib"));
+            }
+        }
+    }
+    let is_libclang = |name: &str| {
+        name.starts_with("libclang.so")
+            || name.strip_prefix("libclang-").is_some_and(|rest| {
+                rest.starts_with(|c: char| c.is_ascii_digit()) && rest.contains(".so")
+            })
+    };
+    for dir in dirs {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        if entries
+            .flatten()
+            .any(|e| is_libclang(&e.file_name().to_string_lossy()))
+        {
+            return Ok(());
+        }
+    }
+    Err("no libclang shared library found".to_string())
+}
+
+fn fail(msg: &str) -> ! {
+    eprintln!("error: {msg}");
+    println!("cargo:warning={msg}");
+    std::process::exit(1);
+}

@@ -1,0 +1,220 @@
+//! The iteration loop: reset, step, record, learn.
+
+use nalgebra::Vector2;
+use serde::Serialize;
+
+use crate::control::{Command, DobIlc, FeedbackLaw};
+use crate::plant::Plant;
+use crate::scenario::Scenario;
+
+/// Figures of one iteration, over the samples t_i = i·dt, i = 0..=N (both ends included).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IterationStats {
+    /// Iteration number, from 1.
+    pub k: usize,
+    /// sqrt(Σ_i (e1² + e2²) / (2(N+1))), rad.
+    pub rms_error: f64,
+    /// max_i |e_j(t_i)| per joint, rad.
+    pub max_abs_error: [f64; 2],
+    /// max_i |τ_j(t_i)| per joint, N·m.
+    pub max_abs_torque: [f64; 2],
+    /// The state went non-finite or MuJoCo flagged an instability in this iteration; the figures
+    /// then cover only the samples before it.
+    pub diverged: bool,
+}
+
+/// Where a run stopped because the simulation diverged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Divergence {
+    /// Iteration, from 1.
+    pub k: usize,
+    /// Time within the iteration at which it was detected, s.
+    pub t: f64,
+    /// What was detected.
+    pub reason: String,
+}
+
+/// Every sample of one iteration.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    /// t_i, s.
+    pub t: Vec<f64>,
+    /// q_d(t_i), rad.
+    pub q_desired: Vec<Vector2<f64>>,
+    /// q(t_i), rad.
+    pub q: Vec<Vector2<f64>>,
+    /// q̇(t_i), rad/s.
+    pub qd: Vec<Vector2<f64>>,
+    /// e(t_i), rad.
+    pub e: Vec<Vector2<f64>>,
+    /// ė(t_i), rad/s.
+    pub ed: Vec<Vector2<f64>>,
+    /// τ(t_i), N·m (the torque held over [t_i, t_{i+1})).
+    pub tau: Vec<Vector2<f64>>,
+    /// d̂_k(t_i), N·m.
+    pub dhat: Vec<Vector2<f64>>,
+    /// d(t_i), N·m.
+    pub d: Vec<Vector2<f64>>,
+}
+
+impl Trace {
+    fn with_capacity(n: usize) -> Self {
+        Trace {
+            t: Vec::with_capacity(n),
+            q_desired: Vec::with_capacity(n),
+            q: Vec::with_capacity(n),
+            qd: Vec::with_capacity(n),
+            e: Vec::with_capacity(n),
+            ed: Vec::with_capacity(n),
+            tau: Vec::with_capacity(n),
+            dhat: Vec::with_capacity(n),
+            d: Vec::with_capacity(n),
+        }
+    }
+
+    fn clear(&mut self) {
+        self.t.clear();
+        self.q_desired.clear();
+        self.q.clear();
+        self.qd.clear();
+        self.e.clear();
+        self.ed.clear();
+        self.tau.clear();
+        self.dhat.clear();
+        self.d.clear();
+    }
+
+    fn push(&mut self, t: f64, q: &Vector2<f64>, qd: &Vector2<f64>, c: &Command, d: &Vector2<f64>) {
+        self.t.push(t);
+        self.q_desired.push(c.q_desired);
+        self.q.push(*q);
+        self.qd.push(*qd);
+        self.e.push(c.e);
+        self.ed.push(c.ed);
+        self.tau.push(c.tau);
+        self.dhat.push(c.dhat);
+        self.d.push(*d);
+    }
+
+    /// Number of samples recorded.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// `true` if nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// The figures of this trace as iteration `k`.
+    pub fn stats(&self, k: usize, diverged: bool) -> IterationStats {
+        let mut sum_sq = 0.0;
+        let mut max_e = [0.0f64; 2];
+        let mut max_tau = [0.0f64; 2];
+        for (e, tau) in self.e.iter().zip(&self.tau) {
+            sum_sq += e.norm_squared();
+            for j in 0..2 {
+                if e[j].is_finite() {
+                    max_e[j] = max_e[j].max(e[j].abs());
+                }
+                if tau[j].is_finite() {
+                    max_tau[j] = max_tau[j].max(tau[j].abs());
+                }
+            }
+        }
+        let n = self.len().max(1) as f64;
+        let rms = (sum_sq / (2.0 * n)).sqrt();
+        IterationStats {
+            k,
+            rms_error: if rms.is_finite() { rms } else { f64::MAX },
+            max_abs_error: max_e,
+            max_abs_torque: max_tau,
+            diverged,
+        }
+    }
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunOutcome {
+    /// One entry per iteration run (the last one is the diverged one, if any).
+    pub iterations: Vec<IterationStats>,
+    /// Where the run diverged, if it did.
+    pub divergence: Option<Divergence>,
+}
+
+/// Runs `scenario.iterations` iterations of the DOB-ILC against `plant`. After each iteration
+/// `on_iteration` sees its figures and its full trace (which is reused for the next iteration, so
+/// memory stays at one trace plus the learned signal whatever the number of iterations).
+///
+/// The scenario must have passed [`Scenario::validate`], and the plant's step must equal
+/// `scenario.dt`.
+pub fn run(
+    plant: &mut dyn Plant,
+    scenario: &Scenario,
+    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
+) -> RunOutcome {
+    let n = scenario.steps();
+    let dt = scenario.dt;
+    debug_assert!(
+        (plant.dt() - dt).abs() < 1e-15,
+        "plant step must equal the control period"
+    );
+    let trajectory = scenario.trajectory();
+    let disturbance = scenario.disturbance();
+    let mut controller = DobIlc::new(
+        FeedbackLaw::new(scenario.nominal.params(), scenario.gains),
+        trajectory,
+        dt,
+        n + 1,
+    );
+    let start = trajectory.at(0.0);
+    let q0 = start.q + Vector2::from(scenario.initial_offset);
+
+    let mut trace = Trace::with_capacity(n + 1);
+    let mut iterations = Vec::with_capacity(scenario.iterations.min(100_000));
+    for k in 1..=scenario.iterations {
+        trace.clear();
+        plant.reset(q0, start.qd);
+        let mut divergence = None;
+        for i in 0..=n {
+            let t = i as f64 * dt;
+            let (q, qd) = plant.state();
+            let cmd = controller.command(i, &q, &qd);
+            let d = disturbance.at(t);
+            trace.push(t, &q, &qd, &cmd, &d);
+            if !cmd.tau.iter().all(|x| x.is_finite()) {
+                divergence = Some(Divergence {
+                    k,
+                    t,
+                    reason: "the controller's torque became non-finite".into(),
+                });
+                break;
+            }
+            if i < n {
+                if let Err(e) = plant.step(&cmd.tau, &d) {
+                    divergence = Some(Divergence {
+                        k,
+                        t: t + dt,
+                        reason: e.to_string(),
+                    });
+                    break;
+                }
+            }
+        }
+        let stats = trace.stats(k, divergence.is_some());
+        on_iteration(&stats, &trace);
+        iterations.push(stats);
+        if divergence.is_some() {
+            return RunOutcome {
+                iterations,
+                divergence,
+            };
+        }
+        controller.end_iteration();
+    }
+    RunOutcome {
+        iterations,
+        divergence: None,
+    }
+}

@@ -1,0 +1,220 @@
+//! The `mjData` of a model: the simulation state and everything computed from it.
+
+use std::ptr::NonNull;
+
+use super::{ffi, Model};
+
+/// Simulation state of one [`Model`]. Borrows the model, so it cannot outlive it.
+#[derive(Debug)]
+pub struct Data<'m> {
+    ptr: NonNull<ffi::mjData>,
+    model: &'m Model,
+}
+
+// SAFETY: `Data` exclusively owns its `mjData`, and its model is `Sync`, so the value may move to
+// another thread. It is deliberately not `Sync`: there is no reason to share one `mjData`.
+unsafe impl Send for Data<'_> {}
+
+/// MuJoCo's warning kinds (`mjtWarning`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Warning {
+    /// (Near) singular inertia matrix.
+    Inertia,
+    /// Too many contacts.
+    ContactFull,
+    /// Too many constraints.
+    ConstraintFull,
+    /// Too many visual geoms.
+    VisualGeomFull,
+    /// Non-finite or huge number in qpos (MuJoCo then resets the state).
+    BadQpos,
+    /// Non-finite or huge number in qvel (MuJoCo then resets the state).
+    BadQvel,
+    /// Non-finite or huge number in qacc (MuJoCo then resets the state).
+    BadQacc,
+    /// Non-finite number in ctrl.
+    BadCtrl,
+}
+
+impl Warning {
+    /// Every kind, in `mjtWarning` order.
+    pub const ALL: [Warning; 8] = [
+        Warning::Inertia,
+        Warning::ContactFull,
+        Warning::ConstraintFull,
+        Warning::VisualGeomFull,
+        Warning::BadQpos,
+        Warning::BadQvel,
+        Warning::BadQacc,
+        Warning::BadCtrl,
+    ];
+
+    /// A warning that means the simulation has become numerically unstable.
+    pub fn is_instability(self) -> bool {
+        matches!(
+            self,
+            Warning::BadQpos
+                | Warning::BadQvel
+                | Warning::BadQacc
+                | Warning::BadCtrl
+                | Warning::Inertia
+        )
+    }
+
+    /// MuJoCo's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Warning::Inertia => "mjWARN_INERTIA",
+            Warning::ContactFull => "mjWARN_CONTACTFULL",
+            Warning::ConstraintFull => "mjWARN_CNSTRFULL",
+            Warning::VisualGeomFull => "mjWARN_VGEOMFULL",
+            Warning::BadQpos => "mjWARN_BADQPOS",
+            Warning::BadQvel => "mjWARN_BADQVEL",
+            Warning::BadQacc => "mjWARN_BADQACC",
+            Warning::BadCtrl => "mjWARN_BADCTRL",
+        }
+    }
+}
+
+/// How many times each warning was raised since the last reset, in [`Warning::ALL`] order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct WarningCounts(pub [u32; 8]);
+
+impl WarningCounts {
+    /// The first instability warning with a non-zero count, if any.
+    pub fn first_instability(&self) -> Option<Warning> {
+        Warning::ALL
+            .iter()
+            .zip(self.0)
+            .find(|(w, n)| w.is_instability() && *n > 0)
+            .map(|(w, _)| *w)
+    }
+
+    /// Total number of warnings of every kind.
+    pub fn total(&self) -> u32 {
+        self.0.iter().sum()
+    }
+}
+
+macro_rules! slice_accessors {
+    ($( $name:ident, $name_mut:ident, $len:ident, $doc:literal; )*) => {$(
+        #[doc = $doc]
+        pub fn $name(&self) -> &[f64] {
+            let n = self.model.$len();
+            // SAFETY: MuJoCo allocates this array with exactly `n` mjtNum (f64) entries for the life
+            // of the mjData; `&self` rules out a concurrent `&mut`.
+            unsafe { std::slice::from_raw_parts(self.ptr.as_ref().$name, n) }
+        }
+
+        #[doc = $doc]
+        pub fn $name_mut(&mut self) -> &mut [f64] {
+            let n = self.model.$len();
+            // SAFETY: as above, and `&mut self` makes the access exclusive.
+            unsafe { std::slice::from_raw_parts_mut(self.ptr.as_mut().$name, n) }
+        }
+    )*};
+}
+
+impl<'m> Data<'m> {
+    /// Allocates the state for `model`, at its reference configuration.
+    pub fn new(model: &'m Model) -> Self {
+        // SAFETY: the model is valid. mj_makeData either returns a valid pointer or calls
+        // mju_error (out of memory), whose hook aborts, so a null return is not expected; it is
+        // still checked.
+        let raw = unsafe { ffi::mj_makeData(model.as_ptr()) };
+        let ptr = NonNull::new(raw).unwrap_or_else(|| {
+            eprintln!("error: MuJoCo could not allocate mjData");
+            std::process::abort()
+        });
+        Data { ptr, model }
+    }
+
+    /// The model this state belongs to.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    slice_accessors! {
+        qpos, qpos_mut, nq, "Generalised positions, rad for hinge joints (`nq`).";
+        qvel, qvel_mut, nv, "Generalised velocities, rad/s (`nv`).";
+        qacc, qacc_mut, nv, "Generalised accelerations, rad/s² (`nv`); input of `inverse`.";
+        ctrl, ctrl_mut, nu, "Actuator controls (`nu`); torque, N·m, for a gear-1 motor.";
+        qfrc_applied, qfrc_applied_mut, nv, "Applied generalised force, N·m (`nv`).";
+        qfrc_bias, qfrc_bias_mut, nv, "Bias force C(q, q̇) q̇ + G(q), N·m (`nv`), after `forward`.";
+        qfrc_inverse, qfrc_inverse_mut, nv, "Generalised force from `inverse`, N·m (`nv`).";
+        qfrc_passive, qfrc_passive_mut, nv, "Passive force (springs, damping), N·m (`nv`).";
+    }
+
+    /// Simulation time, s.
+    pub fn time(&self) -> f64 {
+        // SAFETY: reading a plain field of a valid mjData.
+        unsafe { self.ptr.as_ref().time }
+    }
+
+    /// Sets the simulation time, s.
+    pub fn set_time(&mut self, t: f64) {
+        // SAFETY: writing a plain field of a valid, exclusively borrowed mjData.
+        unsafe { self.ptr.as_mut().time = t };
+    }
+
+    /// The dense nv × nv joint-space inertia matrix (row-major), from `mj_fullM(m, dst, d->qM)`.
+    /// Valid after [`Data::forward`].
+    ///
+    /// # Panics
+    /// If `dst` does not hold exactly nv² entries (a programming error, not a user error).
+    pub fn full_mass_matrix(&self, dst: &mut [f64]) {
+        let nv = self.model.nv();
+        assert_eq!(
+            dst.len(),
+            nv * nv,
+            "mass matrix buffer must hold nv*nv entries"
+        );
+        // SAFETY: `dst` has nv*nv writable entries, which is what mj_fullM writes; qM is the model's
+        // sparse inertia owned by this mjData.
+        unsafe { ffi::mj_fullM(self.model.as_ptr(), dst.as_mut_ptr(), self.ptr.as_ref().qM) };
+    }
+
+    /// Advances the simulation by one timestep (`mj_step`).
+    pub fn step(&mut self) {
+        // SAFETY: model and data are valid and belong together (the borrow ties them).
+        unsafe { ffi::mj_step(self.model.as_ptr(), self.ptr.as_ptr()) };
+    }
+
+    /// Computes everything derived from the state without integrating (`mj_forward`).
+    pub fn forward(&mut self) {
+        // SAFETY: as in `step`.
+        unsafe { ffi::mj_forward(self.model.as_ptr(), self.ptr.as_ptr()) };
+    }
+
+    /// Inverse dynamics (`mj_inverse`): from qpos, qvel and qacc, the force that produces qacc,
+    /// in [`Data::qfrc_inverse`].
+    pub fn inverse(&mut self) {
+        // SAFETY: as in `step`.
+        unsafe { ffi::mj_inverse(self.model.as_ptr(), self.ptr.as_ptr()) };
+    }
+
+    /// Resets the state to the model's reference configuration, zero velocity and controls, and
+    /// clears the warning counters (`mj_resetData`).
+    pub fn reset(&mut self) {
+        // SAFETY: as in `step`.
+        unsafe { ffi::mj_resetData(self.model.as_ptr(), self.ptr.as_ptr()) };
+    }
+
+    /// The warning counters since the last reset.
+    pub fn warnings(&self) -> WarningCounts {
+        // SAFETY: reading a fixed-size array field of a valid mjData.
+        let w = unsafe { &self.ptr.as_ref().warning };
+        let mut counts = [0u32; 8];
+        for (c, stat) in counts.iter_mut().zip(w.iter()) {
+            *c = stat.number.max(0) as u32;
+        }
+        WarningCounts(counts)
+    }
+}
+
+impl Drop for Data<'_> {
+    fn drop(&mut self) {
+        // SAFETY: `ptr` came from mj_makeData and is owned by this value alone.
+        unsafe { ffi::mj_deleteData(self.ptr.as_ptr()) };
+    }
+}

@@ -1,0 +1,71 @@
+//! Safe access to the MuJoCo 2.2 C library: the only module with `unsafe` code.
+//!
+//! [`Model`] owns an `mjModel` and [`Data`] an `mjData` that borrows its model, so it cannot outlive
+//! it. Arrays are exposed as slices sized from the model. MuJoCo's process-wide warning and error
+//! hooks are installed once, by [`install_handlers`], before the first model is loaded.
+
+mod data;
+mod ffi;
+mod hooks;
+mod model;
+
+pub use data::{Data, Warning, WarningCounts};
+pub use hooks::install_handlers;
+pub use model::{ActuatorInfo, JointKind, Model};
+
+use std::ffi::CStr;
+use std::path::PathBuf;
+
+/// What can go wrong when loading a model.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MujocoError {
+    /// The library the program is linked against is not the version whose header it was built from.
+    #[error(
+        "MuJoCo library version {library} does not match the header version {header} this program \
+         was built against; reinstall libmujoco-dev and rebuild"
+    )]
+    VersionMismatch {
+        /// `mj_version()` of the loaded library (e.g. 222).
+        library: i32,
+        /// `mjVERSION_HEADER` of the header used at build time.
+        header: i32,
+    },
+    /// The file does not exist or cannot be read.
+    #[error("{path}: cannot read the model file: {reason}")]
+    Unreadable {
+        /// The path as given.
+        path: PathBuf,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// MuJoCo's compiler rejected the model.
+    #[error("{path}: MuJoCo could not load the model: {message}")]
+    Compile {
+        /// The path as given.
+        path: PathBuf,
+        /// MuJoCo's message, from its error buffer.
+        message: String,
+    },
+    /// The path cannot be passed to C (it holds a NUL byte).
+    #[error("{path}: the path contains a NUL byte")]
+    BadPath {
+        /// The path as given.
+        path: PathBuf,
+    },
+}
+
+/// The linked library's version string, e.g. `"2.2.2"`.
+pub fn version_string() -> String {
+    // SAFETY: mj_versionString returns a pointer to a static NUL-terminated string in the library.
+    unsafe { CStr::from_ptr(ffi::mj_versionString()) }
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// `mj_version()` of the linked library and `mjVERSION_HEADER` of the header, in that order.
+pub fn versions() -> (i32, i32) {
+    // SAFETY: mj_version has no preconditions.
+    let library = unsafe { ffi::mj_version() };
+    (library, ffi::mjVERSION_HEADER as i32)
+}

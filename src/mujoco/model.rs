@@ -1,0 +1,299 @@
+//! The owned `mjModel`.
+
+use std::ffi::{c_char, c_int, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::ptr::NonNull;
+
+use super::{ffi, install_handlers, versions, MujocoError};
+
+/// Size of the buffer MuJoCo writes load errors and warnings into. MuJoCo's messages include the
+/// element, file and line; 1000 bytes holds them without truncation.
+const ERROR_BUFFER_LEN: usize = 1000;
+
+/// A compiled MuJoCo model. Owns its `mjModel` and frees it on drop.
+#[derive(Debug)]
+pub struct Model {
+    ptr: NonNull<ffi::mjModel>,
+    load_warning: Option<String>,
+}
+
+// SAFETY: `Model` exclusively owns its `mjModel`; nothing else holds the pointer, so moving it to
+// another thread is sound.
+unsafe impl Send for Model {}
+// SAFETY: every `&self` method only reads the `mjModel`, and MuJoCo itself only reads a model during
+// `mj_step`/`mj_forward` (it takes `const mjModel*`), so shared access from several threads is sound.
+// The one writer, `set_timestep`, takes `&mut self`.
+unsafe impl Sync for Model {}
+
+/// The kind of a joint (`mjtJoint`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    /// Six-dof free joint.
+    Free,
+    /// Three-dof ball joint.
+    Ball,
+    /// One-dof prismatic joint.
+    Slide,
+    /// One-dof revolute joint.
+    Hinge,
+}
+
+/// What the controller needs to know about one actuator to decide whether it is a plain torque motor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatorInfo {
+    /// Actuator name, or `actuator N` if unnamed.
+    pub name: String,
+    /// Transmission is a joint (`mjTRN_JOINT`).
+    pub joint_transmission: bool,
+    /// Index of the driven joint (meaningful when `joint_transmission`).
+    pub joint: i32,
+    /// No activation dynamics (`mjDYN_NONE`).
+    pub no_dynamics: bool,
+    /// Fixed gain (`mjGAIN_FIXED`), with this gain.
+    pub fixed_gain: Option<f64>,
+    /// No bias term (`mjBIAS_NONE`).
+    pub no_bias: bool,
+    /// First gear component (the torque scale for a joint transmission).
+    pub gear: f64,
+    /// Control is clamped to a range.
+    pub ctrl_limited: bool,
+    /// Force is clamped to a range.
+    pub force_limited: bool,
+}
+
+impl Model {
+    /// Loads and compiles an MJCF (or URDF) file.
+    ///
+    /// Text that MuJoCo leaves in its error buffer on success is a compiler warning, returned by
+    /// [`Model::load_warning`].
+    pub fn from_xml_file(path: &Path) -> Result<Self, MujocoError> {
+        if let Err(e) = std::fs::metadata(path).and_then(|m| {
+            if m.is_file() {
+                Ok(())
+            } else {
+                Err(std::io::Error::other("not a regular file"))
+            }
+        }) {
+            return Err(MujocoError::Unreadable {
+                path: path.to_path_buf(),
+                reason: e.to_string(),
+            });
+        }
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| {
+            MujocoError::BadPath {
+                path: path.to_path_buf(),
+            }
+        })?;
+        Self::load(path, &c_path, None)
+    }
+
+    /// Compiles an MJCF document held in memory, through MuJoCo's virtual file system. `name` is the
+    /// file name reported in messages (and must end in `.xml`).
+    pub fn from_xml_str(name: &str, xml: &str) -> Result<Self, MujocoError> {
+        let path = PathBuf::from(name);
+        let c_name = CString::new(name).map_err(|_| MujocoError::BadPath { path: path.clone() })?;
+        let len = c_int::try_from(xml.len()).map_err(|_| MujocoError::Compile {
+            path: path.clone(),
+            message: "document too large".into(),
+        })?;
+        // mjVFS holds 2000 file names of 1000 bytes: about 2 MB, too large for the stack.
+        let mut vfs: Box<ffi::mjVFS> = {
+            let raw = Box::<ffi::mjVFS>::new_zeroed();
+            // SAFETY: mjVFS is a plain C struct of integers, byte arrays and pointers, for which all
+            // zero bytes is a valid value; mj_defaultVFS below sets it to the documented empty state.
+            unsafe { raw.assume_init() }
+        };
+        // SAFETY: `vfs` points to a valid, writable mjVFS.
+        unsafe { ffi::mj_defaultVFS(vfs.as_mut()) };
+        // SAFETY: `vfs` is initialised and `c_name` is NUL-terminated; MuJoCo allocates `len` bytes
+        // for the file and records it under that name.
+        let rc = unsafe { ffi::mj_makeEmptyFileVFS(vfs.as_mut(), c_name.as_ptr(), len) };
+        if rc != 0 {
+            return Err(MujocoError::Compile {
+                path,
+                message: format!("virtual file system refused the file (code {rc})"),
+            });
+        }
+        // SAFETY: the file was just created at index nfile - 1 with exactly `len` bytes of storage.
+        unsafe {
+            let idx = (vfs.nfile - 1) as usize;
+            std::ptr::copy_nonoverlapping(xml.as_ptr(), vfs.filedata[idx].cast::<u8>(), xml.len());
+        }
+        let result = Self::load(&path, &c_name, Some(vfs.as_ref()));
+        // SAFETY: frees the buffers MuJoCo allocated for the virtual files; the compiled model does
+        // not refer to them.
+        unsafe { ffi::mj_deleteVFS(vfs.as_mut()) };
+        result
+    }
+
+    fn load(path: &Path, c_path: &CStr, vfs: Option<&ffi::mjVFS>) -> Result<Self, MujocoError> {
+        install_handlers();
+        let (library, header) = versions();
+        if library != header {
+            return Err(MujocoError::VersionMismatch { library, header });
+        }
+        let mut buf = [0 as c_char; ERROR_BUFFER_LEN];
+        let vfs_ptr = vfs.map_or(std::ptr::null(), |v| v as *const ffi::mjVFS);
+        // SAFETY: `c_path` is NUL-terminated, `vfs_ptr` is null or a valid mjVFS that outlives the
+        // call, and `buf` is writable for the length passed.
+        let raw = unsafe {
+            ffi::mj_loadXML(
+                c_path.as_ptr(),
+                vfs_ptr,
+                buf.as_mut_ptr(),
+                ERROR_BUFFER_LEN as c_int,
+            )
+        };
+        // SAFETY: MuJoCo NUL-terminates what it writes; the buffer was zeroed, so it is terminated
+        // even if MuJoCo wrote nothing.
+        let message = unsafe { CStr::from_ptr(buf.as_ptr()) }
+            .to_string_lossy()
+            .trim()
+            .to_string();
+        match NonNull::new(raw) {
+            None => Err(MujocoError::Compile {
+                path: path.to_path_buf(),
+                message: if message.is_empty() {
+                    "no message from MuJoCo".into()
+                } else {
+                    message.replace('\n', " ")
+                },
+            }),
+            Some(ptr) => Ok(Model {
+                ptr,
+                load_warning: (!message.is_empty()).then_some(message),
+            }),
+        }
+    }
+
+    pub(super) fn raw(&self) -> &ffi::mjModel {
+        // SAFETY: `ptr` is a valid mjModel for the lifetime of `self`.
+        unsafe { self.ptr.as_ref() }
+    }
+
+    pub(super) fn as_ptr(&self) -> *const ffi::mjModel {
+        self.ptr.as_ptr()
+    }
+
+    /// A compiler warning MuJoCo reported while loading, if any.
+    pub fn load_warning(&self) -> Option<&str> {
+        self.load_warning.as_deref()
+    }
+
+    /// Number of generalised coordinates (`nq`).
+    pub fn nq(&self) -> usize {
+        self.raw().nq as usize
+    }
+
+    /// Number of degrees of freedom (`nv`).
+    pub fn nv(&self) -> usize {
+        self.raw().nv as usize
+    }
+
+    /// Number of actuators (`nu`).
+    pub fn nu(&self) -> usize {
+        self.raw().nu as usize
+    }
+
+    /// Integration step, s.
+    pub fn timestep(&self) -> f64 {
+        self.raw().opt.timestep
+    }
+
+    /// Sets the integration step, s.
+    pub fn set_timestep(&mut self, dt: f64) {
+        // SAFETY: `&mut self` gives exclusive access to the mjModel.
+        unsafe { self.ptr.as_mut().opt.timestep = dt };
+    }
+
+    /// `true` when the model integrates with 4th-order Runge-Kutta.
+    pub fn uses_rk4(&self) -> bool {
+        self.raw().opt.integrator == ffi::mjtIntegrator__mjINT_RK4 as i32
+    }
+
+    /// Gravity vector, m/s².
+    pub fn gravity(&self) -> [f64; 3] {
+        self.raw().opt.gravity
+    }
+
+    /// The kind of every joint, in model order.
+    pub fn joint_kinds(&self) -> Vec<JointKind> {
+        let m = self.raw();
+        // SAFETY: jnt_type has njnt entries.
+        let types = unsafe { std::slice::from_raw_parts(m.jnt_type, m.njnt as usize) };
+        types
+            .iter()
+            .map(|&t| match t as u32 {
+                ffi::mjtJoint__mjJNT_FREE => JointKind::Free,
+                ffi::mjtJoint__mjJNT_BALL => JointKind::Ball,
+                ffi::mjtJoint__mjJNT_SLIDE => JointKind::Slide,
+                _ => JointKind::Hinge,
+            })
+            .collect()
+    }
+
+    /// Index of the first degree of freedom of every joint (`jnt_dofadr`).
+    pub fn joint_dof_addresses(&self) -> Vec<usize> {
+        let m = self.raw();
+        // SAFETY: jnt_dofadr has njnt entries.
+        unsafe { std::slice::from_raw_parts(m.jnt_dofadr, m.njnt as usize) }
+            .iter()
+            .map(|&a| a as usize)
+            .collect()
+    }
+
+    /// Description of every actuator, in model order.
+    pub fn actuators(&self) -> Vec<ActuatorInfo> {
+        let m = self.raw();
+        let nu = m.nu as usize;
+        // SAFETY: each actuator_* array has nu rows of the documented width (trnid 2, gear 6,
+        // gainprm mjNGAIN).
+        unsafe {
+            let trntype = std::slice::from_raw_parts(m.actuator_trntype, nu);
+            let dyntype = std::slice::from_raw_parts(m.actuator_dyntype, nu);
+            let gaintype = std::slice::from_raw_parts(m.actuator_gaintype, nu);
+            let biastype = std::slice::from_raw_parts(m.actuator_biastype, nu);
+            let trnid = std::slice::from_raw_parts(m.actuator_trnid, 2 * nu);
+            let gear = std::slice::from_raw_parts(m.actuator_gear, 6 * nu);
+            let ngain = ffi::mjNGAIN as usize;
+            let gainprm = std::slice::from_raw_parts(m.actuator_gainprm, ngain * nu);
+            let ctrllimited = std::slice::from_raw_parts(m.actuator_ctrllimited, nu);
+            let forcelimited = std::slice::from_raw_parts(m.actuator_forcelimited, nu);
+            (0..nu)
+                .map(|i| ActuatorInfo {
+                    name: self
+                        .name(ffi::mjtObj__mjOBJ_ACTUATOR, i)
+                        .unwrap_or_else(|| format!("actuator {i}")),
+                    joint_transmission: trntype[i] as u32 == ffi::mjtTrn__mjTRN_JOINT,
+                    joint: trnid[2 * i],
+                    no_dynamics: dyntype[i] as u32 == ffi::mjtDyn__mjDYN_NONE,
+                    fixed_gain: (gaintype[i] as u32 == ffi::mjtGain__mjGAIN_FIXED)
+                        .then_some(gainprm[ngain * i]),
+                    no_bias: biastype[i] as u32 == ffi::mjtBias__mjBIAS_NONE,
+                    gear: gear[6 * i],
+                    ctrl_limited: ctrllimited[i] != 0,
+                    force_limited: forcelimited[i] != 0,
+                })
+                .collect()
+        }
+    }
+
+    fn name(&self, kind: ffi::mjtObj, id: usize) -> Option<String> {
+        // SAFETY: mj_id2name returns null or a NUL-terminated name stored in the model.
+        let p = unsafe { ffi::mj_id2name(self.as_ptr(), kind as c_int, id as c_int) };
+        if p.is_null() {
+            return None;
+        }
+        // SAFETY: non-null, NUL-terminated, lives as long as the model.
+        let s = unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+        (!s.is_empty()).then_some(s)
+    }
+}
+
+impl Drop for Model {
+    fn drop(&mut self) {
+        // SAFETY: `ptr` came from mj_loadXML, is owned by this value alone, and every `Data` borrowing
+        // this model has been dropped (the borrow checker enforces it), so it is freed exactly once.
+        unsafe { ffi::mj_deleteModel(self.ptr.as_ptr()) };
+    }
+}

@@ -1,0 +1,160 @@
+//! The arm as a MuJoCo model: torque through the actuators, the disturbance through `qfrc_applied`.
+
+use nalgebra::Vector2;
+
+use super::{Plant, StepError};
+use crate::mujoco::{Data, JointKind, Model, Warning};
+
+/// Checks that `model` is an arm the controller can drive: exactly two hinge joints, two degrees of
+/// freedom, and two actuators that are plain torque motors (joint transmission, no activation
+/// dynamics, fixed gain 1, no bias, gear 1, no control or force limits), actuator j driving joint j.
+/// The error says what the model has instead.
+pub fn check_arm_model(model: &Model) -> Result<(), String> {
+    let joints = model.joint_kinds();
+    if joints.len() != 2
+        || joints.iter().any(|k| *k != JointKind::Hinge)
+        || model.nq() != 2
+        || model.nv() != 2
+    {
+        return Err(format!(
+            "expected a two-link arm with exactly 2 hinge joints (nq = nv = 2), found {} joint(s) {:?} with nq = {}, nv = {}",
+            joints.len(),
+            joints,
+            model.nq(),
+            model.nv()
+        ));
+    }
+    let acts = model.actuators();
+    if acts.len() != 2 {
+        return Err(format!(
+            "expected 2 actuators (one torque motor per joint), found {}",
+            acts.len()
+        ));
+    }
+    let dofs = model.joint_dof_addresses();
+    for (j, a) in acts.iter().enumerate() {
+        let what = if !a.joint_transmission {
+            Some("does not act on a joint".to_string())
+        } else if a.joint as usize != j || dofs[j] != j {
+            Some(format!("drives joint {} but must drive joint {j}", a.joint))
+        } else if !a.no_dynamics || !a.no_bias || a.fixed_gain != Some(1.0) {
+            Some("is not a torque motor (<motor>: no dynamics, gain 1, no bias)".to_string())
+        } else if a.gear != 1.0 {
+            Some(format!("has gear {} (expected 1)", a.gear))
+        } else if a.ctrl_limited || a.force_limited {
+            Some("has control or force limits (the controller's torque must reach the joint unclipped)".to_string())
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return Err(format!("actuator '{}' {what}", a.name));
+        }
+    }
+    Ok(())
+}
+
+/// The MuJoCo arm. Borrows a [`Model`] that [`check_arm_model`] accepted.
+#[derive(Debug)]
+pub struct MujocoPlant<'m> {
+    data: Data<'m>,
+}
+
+impl<'m> MujocoPlant<'m> {
+    /// A plant stepping `model`, which must pass [`check_arm_model`].
+    pub fn new(model: &'m Model) -> Result<Self, String> {
+        check_arm_model(model)?;
+        Ok(MujocoPlant {
+            data: Data::new(model),
+        })
+    }
+
+    /// The MuJoCo state, for checks that need more than q and q̇.
+    pub fn data(&self) -> &Data<'m> {
+        &self.data
+    }
+}
+
+impl Plant for MujocoPlant<'_> {
+    fn reset(&mut self, q: Vector2<f64>, qd: Vector2<f64>) {
+        self.data.reset();
+        self.data.qpos_mut().copy_from_slice(q.as_slice());
+        self.data.qvel_mut().copy_from_slice(qd.as_slice());
+    }
+
+    fn state(&self) -> (Vector2<f64>, Vector2<f64>) {
+        (
+            Vector2::from_column_slice(self.data.qpos()),
+            Vector2::from_column_slice(self.data.qvel()),
+        )
+    }
+
+    fn step(&mut self, tau: &Vector2<f64>, d: &Vector2<f64>) -> Result<(), StepError> {
+        self.data.ctrl_mut().copy_from_slice(tau.as_slice());
+        // Eq. (1) puts d on the torque side, τ = M q̈ + C q̇ + G + d, so the arm feels −d.
+        let applied = self.data.qfrc_applied_mut();
+        applied[0] = -d[0];
+        applied[1] = -d[1];
+        self.data.step();
+        if let Some(w) = self.data.warnings().first_instability() {
+            return Err(StepError::Unstable { warning: w.name() });
+        }
+        let (q, qd) = self.state();
+        if q.iter().chain(qd.iter()).all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(StepError::NonFinite)
+        }
+    }
+
+    fn dt(&self) -> f64 {
+        self.data.model().timestep()
+    }
+
+    fn warnings(&self) -> Vec<(&'static str, u32)> {
+        Warning::ALL
+            .iter()
+            .zip(self.data.warnings().0)
+            .filter(|(_, n)| *n > 0)
+            .map(|(w, n)| (w.name(), n))
+            .collect()
+    }
+}
+
+/// The arm of section 4 (`models/two_link.xml`), built into the program so it runs from anywhere.
+pub const BUILTIN_MODEL_XML: &str = include_str!("../../models/two_link.xml");
+
+/// How the built-in model is named in messages and in `summary.json`.
+pub const BUILTIN_MODEL_NAME: &str = "builtin:models/two_link.xml";
+
+/// Why a plant model could not be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// MuJoCo could not read or compile it.
+    #[error(transparent)]
+    Mujoco(#[from] crate::mujoco::MujocoError),
+    /// It compiled, but it is not a two-joint torque-driven arm.
+    #[error("{path}: not an arm this controller can drive: {reason}")]
+    NotAnArm {
+        /// The file.
+        path: String,
+        /// What it has instead.
+        reason: String,
+    },
+}
+
+/// Loads the plant model (`None`: the built-in arm), checks it with [`check_arm_model`], and sets
+/// its timestep to the control period `dt` (s), so that one plant step is one control sample.
+pub fn load_arm_model(path: Option<&std::path::Path>, dt: f64) -> Result<Model, ModelError> {
+    let mut model = match path {
+        Some(p) => Model::from_xml_file(p)?,
+        None => Model::from_xml_str("two_link.xml", BUILTIN_MODEL_XML)?,
+    };
+    let name = path.map_or_else(
+        || BUILTIN_MODEL_NAME.to_string(),
+        |p| p.display().to_string(),
+    );
+    check_arm_model(&model).map_err(|reason| ModelError::NotAnArm { path: name, reason })?;
+    model.set_timestep(dt);
+    Ok(model)
+}

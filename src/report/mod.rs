@@ -1,0 +1,118 @@
+//! What a run writes: the per-iteration table and `summary.json`.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::experiment::{Divergence, IterationStats, RunOutcome};
+use crate::scenario::Scenario;
+
+/// Why output could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {reason}")]
+pub struct OutputError {
+    /// The file or folder.
+    pub path: PathBuf,
+    /// The operating system's reason.
+    pub reason: String,
+}
+
+/// The content of `summary.json` (schema in the README).
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary<'a> {
+    /// The MuJoCo library's version string.
+    pub mujoco_version: String,
+    /// The plant's MJCF path (or `builtin:models/two_link.xml`).
+    pub model: String,
+    /// Every parameter of the run.
+    pub scenario: &'a Scenario,
+    /// `"completed"` or `"diverged"`.
+    pub status: &'static str,
+    /// Where the run diverged, or `null`.
+    pub divergence: Option<&'a Divergence>,
+    /// MuJoCo warnings raised during the run that did not stop it, name → count.
+    pub mujoco_warnings: Vec<(&'static str, u32)>,
+    /// One entry per iteration.
+    pub iterations: &'a [IterationStats],
+}
+
+impl<'a> Summary<'a> {
+    /// The summary of `outcome`.
+    pub fn new(
+        scenario: &'a Scenario,
+        model: String,
+        outcome: &'a RunOutcome,
+        mujoco_warnings: Vec<(&'static str, u32)>,
+    ) -> Self {
+        Summary {
+            mujoco_version: crate::mujoco::version_string(),
+            model,
+            scenario,
+            status: if outcome.divergence.is_some() {
+                "diverged"
+            } else {
+                "completed"
+            },
+            divergence: outcome.divergence.as_ref(),
+            mujoco_warnings,
+            iterations: &outcome.iterations,
+        }
+    }
+}
+
+/// Creates `dir` (and parents) and checks that a file can be written in it, so that a bad output
+/// folder is reported before a run starts rather than after it.
+pub fn prepare_output_dir(dir: &Path) -> Result<(), OutputError> {
+    let err = |path: &Path, e: std::io::Error| OutputError {
+        path: path.to_path_buf(),
+        reason: format!("cannot use as output folder: {e}"),
+    };
+    std::fs::create_dir_all(dir).map_err(|e| err(dir, e))?;
+    let probe = dir.join(".mj_ilc_write_test");
+    std::fs::write(&probe, b"").map_err(|e| err(dir, e))?;
+    std::fs::remove_file(&probe).map_err(|e| err(dir, e))?;
+    Ok(())
+}
+
+/// Writes `value` as pretty JSON to `path`, through a temporary file renamed into place, so a
+/// failed write leaves no partial file behind.
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), OutputError> {
+    let err = |e: String| OutputError {
+        path: path.to_path_buf(),
+        reason: e,
+    };
+    let mut text = serde_json::to_string_pretty(value).map_err(|e| err(e.to_string()))?;
+    text.push('\n');
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, text).map_err(|e| err(e.to_string()))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e.to_string())
+    })
+}
+
+/// The header of the per-iteration table.
+pub fn table_header() -> String {
+    format!(
+        "{:>5}  {:>12}  {:>12}  {:>12}  {:>11}  {:>11}",
+        "k", "max|e1| rad", "max|e2| rad", "RMS e rad", "max|τ1| N·m", "max|τ2| N·m"
+    )
+}
+
+/// One row of the per-iteration table.
+pub fn table_row(s: &IterationStats) -> String {
+    let mut row = format!(
+        "{:>5}  {:>12.5e}  {:>12.5e}  {:>12.5e}  {:>11.4}  {:>11.4}",
+        s.k,
+        s.max_abs_error[0],
+        s.max_abs_error[1],
+        s.rms_error,
+        s.max_abs_torque[0],
+        s.max_abs_torque[1]
+    );
+    if s.diverged {
+        let _ = write!(row, "  diverged");
+    }
+    row
+}

@@ -1,0 +1,331 @@
+//! Everything a run needs, as one serde type with validation.
+//!
+//! Every key has the paper's value as its default, so `{}` is the paper's scenario. Unknown keys
+//! are rejected. [`Scenario::validate`] names the key path of the first bad value.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::Gains;
+use crate::disturbance::{Disturbance, Sine};
+use crate::dynamics::ArmParams;
+use crate::trajectory::Trajectory;
+
+/// A scenario value that is out of range; names the key path, the value and what is allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key} = {value}: expected {expected}")]
+pub struct InvalidValue {
+    /// Key path, e.g. `gains.eta`.
+    pub key: String,
+    /// The offending value, as written.
+    pub value: String,
+    /// What is allowed.
+    pub expected: String,
+}
+
+/// The plant to simulate.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlantSpec {
+    /// MJCF file of the plant; `null` means the built-in arm of section 4 (`models/two_link.xml`).
+    pub model: Option<PathBuf>,
+}
+
+/// The controller's nominal model (it may differ from the plant).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Nominal {
+    /// Mass of link 1, kg.
+    pub m1: f64,
+    /// Mass of link 2, kg.
+    pub m2: f64,
+    /// Length of link 1, m.
+    pub l1: f64,
+    /// Length of link 2, m.
+    pub l2: f64,
+    /// Gravity, m/s².
+    pub g: f64,
+}
+
+impl Default for Nominal {
+    fn default() -> Self {
+        let p = ArmParams::PAPER;
+        Nominal {
+            m1: p.m1,
+            m2: p.m2,
+            l1: p.l1,
+            l2: p.l2,
+            g: p.g,
+        }
+    }
+}
+
+impl Nominal {
+    /// The point-mass arm these values describe.
+    pub fn params(&self) -> ArmParams {
+        ArmParams::point_masses(self.m1, self.m2, self.l1, self.l2, self.g)
+    }
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Gains::PAPER
+    }
+}
+
+/// The desired trajectory: the paper's shape over `duration`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrajectorySpec {
+    /// Horizon T, s.
+    pub duration: f64,
+}
+
+impl Default for TrajectorySpec {
+    fn default() -> Self {
+        TrajectorySpec {
+            duration: Trajectory::PAPER.duration,
+        }
+    }
+}
+
+/// The external disturbance d(t).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DisturbanceSpec {
+    /// Factor on d(t); 0 turns it off.
+    pub scale: f64,
+    /// Terms per joint, `[[joint 1 terms], [joint 2 terms]]`; `null` means the paper's
+    /// 100 sin(πt) + 50 sin(2πt) N·m on both joints.
+    pub sines: Option<[Vec<Sine>; 2]>,
+}
+
+impl Default for DisturbanceSpec {
+    fn default() -> Self {
+        DisturbanceSpec {
+            scale: 1.0,
+            sines: None,
+        }
+    }
+}
+
+/// Which learning law updates d̂.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearningSpec {
+    /// `"paper"`: law (17).
+    pub law: LawName,
+}
+
+impl Default for LearningSpec {
+    fn default() -> Self {
+        LearningSpec {
+            law: LawName::Paper,
+        }
+    }
+}
+
+/// Names of the learning laws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LawName {
+    /// Law (17) as printed.
+    Paper,
+}
+
+/// Everything a run needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// The plant.
+    pub plant: PlantSpec,
+    /// The controller's model.
+    pub nominal: Nominal,
+    /// Gains of laws (16) and (17).
+    pub gains: Gains,
+    /// The desired trajectory.
+    pub trajectory: TrajectorySpec,
+    /// The disturbance.
+    pub disturbance: DisturbanceSpec,
+    /// q(0) − q_d(0) at the start of every iteration, rad (zero satisfies assumption A3).
+    pub initial_offset: [f64; 2],
+    /// Number of iterations k = 1..=iterations.
+    pub iterations: usize,
+    /// Control period and plant step, s.
+    pub dt: f64,
+    /// The learning law.
+    pub learning: LearningSpec,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            plant: PlantSpec::default(),
+            nominal: Nominal::default(),
+            gains: Gains::PAPER,
+            trajectory: TrajectorySpec::default(),
+            disturbance: DisturbanceSpec::default(),
+            initial_offset: [0.0, 0.0],
+            iterations: 20,
+            dt: 0.001,
+            learning: LearningSpec::default(),
+        }
+    }
+}
+
+/// Largest accepted iteration count; far beyond any study, it only guards against typos.
+pub const MAX_ITERATIONS: usize = 10_000_000;
+/// Largest accepted number of samples per iteration (one hour at 1 ms).
+pub const MAX_SAMPLES: usize = 3_600_000;
+
+impl Scenario {
+    /// The number of steps N = T/dt of one iteration (samples are i = 0..=N).
+    pub fn steps(&self) -> usize {
+        (self.trajectory.duration / self.dt).round() as usize
+    }
+
+    /// The desired trajectory.
+    pub fn trajectory(&self) -> Trajectory {
+        Trajectory {
+            duration: self.trajectory.duration,
+            ..Trajectory::PAPER
+        }
+    }
+
+    /// The disturbance.
+    pub fn disturbance(&self) -> Disturbance {
+        let paper = Disturbance::paper();
+        Disturbance {
+            scale: self.disturbance.scale,
+            joints: self.disturbance.sines.clone().unwrap_or(paper.joints),
+        }
+    }
+
+    /// Checks every value; the error names the first bad key.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        let positive = [
+            ("nominal.m1", self.nominal.m1),
+            ("nominal.m2", self.nominal.m2),
+            ("nominal.l1", self.nominal.l1),
+            ("nominal.l2", self.nominal.l2),
+            ("gains.kv", self.gains.kv),
+            ("gains.kp", self.gains.kp),
+            ("gains.sigma", self.gains.sigma),
+            ("gains.eta", self.gains.eta),
+            ("trajectory.duration", self.trajectory.duration),
+            ("dt", self.dt),
+        ];
+        for (key, v) in positive {
+            check(key, v, v.is_finite() && v > 0.0, "a finite number > 0")?;
+        }
+        check(
+            "nominal.g",
+            self.nominal.g,
+            self.nominal.g.is_finite() && self.nominal.g >= 0.0,
+            "a finite number >= 0",
+        )?;
+        check("dt", self.dt, self.dt <= 0.1, "at most 0.1 s")?;
+        let steps = self.trajectory.duration / self.dt;
+        check(
+            "trajectory.duration",
+            self.trajectory.duration,
+            (steps - steps.round()).abs() < 1e-6 && steps.round() >= 1.0,
+            &format!("a whole multiple of dt = {} s", self.dt),
+        )?;
+        check(
+            "trajectory.duration",
+            self.trajectory.duration,
+            steps.round() < MAX_SAMPLES as f64,
+            &format!("at most {MAX_SAMPLES} steps of dt"),
+        )?;
+        if self.iterations == 0 || self.iterations > MAX_ITERATIONS {
+            return Err(InvalidValue {
+                key: "iterations".into(),
+                value: self.iterations.to_string(),
+                expected: format!("a whole number from 1 to {MAX_ITERATIONS}"),
+            });
+        }
+        for (j, v) in self.initial_offset.iter().enumerate() {
+            check(
+                &format!("initial_offset[{j}]"),
+                *v,
+                v.is_finite() && v.abs() <= std::f64::consts::PI,
+                "a finite angle within ±π rad",
+            )?;
+        }
+        check(
+            "disturbance.scale",
+            self.disturbance.scale,
+            self.disturbance.scale.is_finite(),
+            "a finite number",
+        )?;
+        if let Some(joints) = &self.disturbance.sines {
+            for (j, terms) in joints.iter().enumerate() {
+                for (n, s) in terms.iter().enumerate() {
+                    let at = format!("disturbance.sines[{j}][{n}]");
+                    check(
+                        &format!("{at}.amplitude"),
+                        s.amplitude,
+                        s.amplitude.is_finite(),
+                        "a finite number (N·m)",
+                    )?;
+                    check(
+                        &format!("{at}.frequency_hz"),
+                        s.frequency_hz,
+                        s.frequency_hz.is_finite() && s.frequency_hz >= 0.0,
+                        "a finite frequency >= 0 Hz",
+                    )?;
+                    check(
+                        &format!("{at}.phase"),
+                        s.phase,
+                        s.phase.is_finite(),
+                        "a finite phase (rad)",
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check(key: &str, value: f64, ok: bool, expected: &str) -> Result<(), InvalidValue> {
+    if ok {
+        Ok(())
+    } else {
+        Err(InvalidValue {
+            key: key.to_string(),
+            value: value.to_string(),
+            expected: expected.to_string(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_object_is_the_paper_scenario() {
+        let s: Scenario = serde_json::from_str("{}").unwrap();
+        assert_eq!(s, Scenario::default());
+        assert_eq!(s.steps(), 4000);
+        s.validate().unwrap();
+    }
+
+    #[test]
+    fn bad_gain_names_its_key() {
+        let mut s = Scenario::default();
+        s.gains.eta = f64::NAN;
+        assert_eq!(s.validate().unwrap_err().key, "gains.eta");
+    }
+
+    #[test]
+    fn duration_must_be_a_multiple_of_dt() {
+        let s = Scenario {
+            trajectory: TrajectorySpec { duration: 1.0005 },
+            ..Scenario::default()
+        };
+        assert_eq!(s.validate().unwrap_err().key, "trajectory.duration");
+    }
+}
