@@ -218,3 +218,32 @@ pub fn run(
         divergence: None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The documented definitions on a hand-made trace of N + 1 = 3 samples:
+    /// rms = sqrt(Σ(e1² + e2²)/(2·3)), max|e_j|, max|τ_j|.
+    #[test]
+    fn stats_follow_the_documented_definitions() {
+        let mut tr = Trace::default();
+        let es = [(0.0, 0.0), (3e-3, -4e-3), (-1e-3, 2e-3)];
+        let taus = [(1.0, -2.0), (-5.0, 0.5), (2.0, 3.0)];
+        for (i, (e, tau)) in es.iter().zip(taus).enumerate() {
+            let c = Command {
+                tau: Vector2::new(tau.0, tau.1),
+                e: Vector2::new(e.0, e.1),
+                ed: Vector2::zeros(),
+                dhat: Vector2::zeros(),
+                q_desired: Vector2::zeros(),
+            };
+            tr.push(i as f64 * 1e-3, &Vector2::zeros(), &Vector2::zeros(), &c, &Vector2::zeros());
+        }
+        let s = tr.stats(1, false);
+        let want = ((9e-6 + 16e-6 + 1e-6 + 4e-6) / 6.0f64).sqrt();
+        approx::assert_relative_eq!(s.rms_error, want, max_relative = 1e-15);
+        assert_eq!(s.max_abs_error, [3e-3, 4e-3]);
+        assert_eq!(s.max_abs_torque, [5.0, 3.0]);
+    }
+}

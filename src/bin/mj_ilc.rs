@@ -17,7 +17,7 @@ use mj_ilc::scenario::Scenario;
 /// a two-link arm stepped by MuJoCo. Without flags it runs the paper's scenario (section 4):
 /// 20 iterations of 4 s at 1 ms, and writes results/summary.json.
 #[derive(Debug, Parser)]
-#[command(name = "mj_ilc", version, about, long_about = None)]
+#[command(name = "mj_ilc", version, allow_negative_numbers = true)]
 struct Cli {
     /// Plant MJCF file [default: the built-in arm of section 4, models/two_link.xml]. The
     /// controller keeps its own nominal model whatever the plant.
@@ -123,9 +123,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             e.expected
         ))
     })?;
-    report::prepare_output_dir(&cli.out).map_err(Failure::input)?;
     let model =
         load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    report::prepare_output_dir(&cli.out).map_err(Failure::input)?;
     if let Some(w) = model.load_warning() {
         eprintln!("warning: MuJoCo, loading the model: {w}");
     }

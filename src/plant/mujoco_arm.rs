@@ -90,10 +90,7 @@ impl Plant for MujocoPlant<'_> {
 
     fn step(&mut self, tau: &Vector2<f64>, d: &Vector2<f64>) -> Result<(), StepError> {
         self.data.ctrl_mut().copy_from_slice(tau.as_slice());
-        // Eq. (1) puts d on the torque side, τ = M q̈ + C q̇ + G + d, so the arm feels −d.
-        let applied = self.data.qfrc_applied_mut();
-        applied[0] = -d[0];
-        applied[1] = -d[1];
+        self.set_disturbance(d);
         self.data.step();
         if let Some(w) = self.data.warnings().first_instability() {
             return Err(StepError::Unstable { warning: w.name() });
@@ -157,4 +154,22 @@ pub fn load_arm_model(path: Option<&std::path::Path>, dt: f64) -> Result<Model, 
     check_arm_model(&model).map_err(|reason| ModelError::NotAnArm { path: name, reason })?;
     model.set_timestep(dt);
     Ok(model)
+}
+
+impl MujocoPlant<'_> {
+    /// MuJoCo's q̈ at the current state for torque `tau` and disturbance `d` (N·m), by `mj_forward`
+    /// without stepping, rad/s².
+    pub fn forward_acceleration(&mut self, tau: &Vector2<f64>, d: &Vector2<f64>) -> Vector2<f64> {
+        self.data.ctrl_mut().copy_from_slice(tau.as_slice());
+        self.set_disturbance(d);
+        self.data.forward();
+        Vector2::from_column_slice(self.data.qacc())
+    }
+
+    fn set_disturbance(&mut self, d: &Vector2<f64>) {
+        // Eq. (1) puts d on the torque side, τ = M q̈ + C q̇ + G + d, so the arm feels −d.
+        let applied = self.data.qfrc_applied_mut();
+        applied[0] = -d[0];
+        applied[1] = -d[1];
+    }
 }

@@ -116,3 +116,12 @@ pub fn table_row(s: &IterationStats) -> String {
     }
     row
 }
+
+/// A torque for the table: fixed point while it fits, scientific beyond (a diverging run).
+fn torque(v: f64) -> String {
+    if v.abs() < 1e6 {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}

@@ -1,0 +1,55 @@
+//! Helpers shared by the tests that run the real `mj_ilc` binary.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs `mj_ilc` with `args` in `cwd`.
+pub fn mj_ilc(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mj_ilc"))
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("mj_ilc starts")
+}
+
+/// stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// stdout as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Reads `dir/summary.json`.
+pub fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json exists");
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+/// A two-joint arm MJCF with `joints` and `actuators` swapped in, for bad-model tests.
+pub fn arm_xml(joint_type: &str, actuators: &str) -> String {
+    format!(
+        r#"<mujoco>
+  <option timestep="0.001" integrator="RK4"><flag contact="disable"/></option>
+  <worldbody>
+    <body name="a">
+      <joint name="q1" type="{joint_type}" axis="0 -1 0"/>
+      <inertial pos="1 0 0" mass="0.5" diaginertia="1e-6 1e-6 1e-6"/>
+      <body name="b" pos="1 0 0">
+        <joint name="q2" type="{joint_type}" axis="0 -1 0"/>
+        <inertial pos="1.4 0 0" mass="0.5" diaginertia="1e-6 1e-6 1e-6"/>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>{actuators}</actuator>
+</mujoco>
+"#
+    )
+}
+
+/// Two plain gear-1 motors.
+pub const TWO_MOTORS: &str = r#"<motor joint="q1" gear="1"/><motor joint="q2" gear="1"/>"#;

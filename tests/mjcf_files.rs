@@ -1,0 +1,55 @@
+//! Every MJCF under models/ loads in Debian's own MuJoCo tools (package libmujoco-samples) and in
+//! this crate, and passes the controller's arm check.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use mj_ilc::plant::load_arm_model;
+
+fn mjcf_files() -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models"))];
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "xml") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// `mujoco-compile` (from libmujoco-samples, installed by .ci/run) compiles every model.
+#[test]
+fn every_model_compiles_in_mujoco_compile() {
+    let tmp = tempfile::tempdir().unwrap();
+    let files = mjcf_files();
+    assert!(!files.is_empty());
+    for f in files {
+        let out = tmp.path().join("out.txt");
+        let o = Command::new("mujoco-compile")
+            .arg(&f)
+            .arg(&out)
+            .current_dir(tmp.path())
+            .output()
+            .expect("mujoco-compile is installed (Debian package libmujoco-samples; .ci/run installs it)");
+        let text = String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success() && out.is_file(), "{}: {text}", f.display());
+        assert!(!text.to_lowercase().contains("error"), "{}: {text}", f.display());
+    }
+    assert!(!Path::new(&tmp.path().join("MUJOCO_LOG.TXT")).exists());
+}
+
+/// Every model under models/ is an arm the controller can drive, and loads without a warning.
+#[test]
+fn every_model_passes_the_arm_check() {
+    for f in mjcf_files() {
+        let m = load_arm_model(Some(&f), 0.001).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(m.load_warning(), None, "{}", f.display());
+        assert!(m.uses_rk4(), "{}: the plants integrate with RK4", f.display());
+    }
+}
