@@ -238,7 +238,13 @@ mod tests {
                 dhat: Vector2::zeros(),
                 q_desired: Vector2::zeros(),
             };
-            tr.push(i as f64 * 1e-3, &Vector2::zeros(), &Vector2::zeros(), &c, &Vector2::zeros());
+            tr.push(
+                i as f64 * 1e-3,
+                &Vector2::zeros(),
+                &Vector2::zeros(),
+                &c,
+                &Vector2::zeros(),
+            );
         }
         let s = tr.stats(1, false);
         let want = ((9e-6 + 16e-6 + 1e-6 + 4e-6) / 6.0f64).sqrt();

@@ -14,14 +14,34 @@ fn assert_input_error(dir: &Path, args: &[&str], needles: &[&str]) {
     all.extend(["--out", &out_arg]);
     let o = mj_ilc(dir, &all);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "args {args:?}: exit {:?}, stderr: {err}", o.status.code());
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "args {args:?}: exit {:?}, stderr: {err}",
+        o.status.code()
+    );
     for n in needles {
-        assert!(err.contains(n), "args {args:?}: stderr should name '{n}': {err}");
+        assert!(
+            err.contains(n),
+            "args {args:?}: stderr should name '{n}': {err}"
+        );
     }
-    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "panic for {args:?}: {err}");
-    assert!(err.trim_start().starts_with("error"), "args {args:?}: {err}");
-    assert!(!out_dir.exists(), "args {args:?}: output folder was created");
-    assert!(!dir.join("MUJOCO_LOG.TXT").exists(), "MuJoCo wrote a log file");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "panic for {args:?}: {err}"
+    );
+    assert!(
+        err.trim_start().starts_with("error"),
+        "args {args:?}: {err}"
+    );
+    assert!(
+        !out_dir.exists(),
+        "args {args:?}: output folder was created"
+    );
+    assert!(
+        !dir.join("MUJOCO_LOG.TXT").exists(),
+        "MuJoCo wrote a log file"
+    );
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
@@ -43,8 +63,16 @@ fn missing_model_file() {
 #[test]
 fn malformed_mjcf() {
     let dir = tempfile::tempdir().unwrap();
-    let path = write(dir.path(), "broken.xml", "<mujoco><worldbody><body></mujoco>");
-    assert_input_error(dir.path(), &["--model", &path], &[&path, "MuJoCo could not load"]);
+    let path = write(
+        dir.path(),
+        "broken.xml",
+        "<mujoco><worldbody><body></mujoco>",
+    );
+    assert_input_error(
+        dir.path(),
+        &["--model", &path],
+        &[&path, "MuJoCo could not load"],
+    );
     let err = stderr(&mj_ilc(dir.path(), &["--model", &path]));
     assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
 }
@@ -59,7 +87,11 @@ fn three_link_arm_is_rejected() {
         <inertial pos="1 0 0" mass="0.5" diaginertia="1e-6 1e-6 1e-6"/></body>"#,
     );
     let path = write(dir.path(), "three.xml", &xml);
-    assert_input_error(dir.path(), &["--model", &path], &[&path, "2 hinge joints", "found 3"]);
+    assert_input_error(
+        dir.path(),
+        &["--model", &path],
+        &[&path, "2 hinge joints", "found 3"],
+    );
 }
 
 #[test]
@@ -72,18 +104,38 @@ fn slide_joints_are_rejected() {
 #[test]
 fn one_actuator_is_rejected() {
     let dir = tempfile::tempdir().unwrap();
-    let path = write(dir.path(), "one.xml", &arm_xml("hinge", r#"<motor joint="q1" gear="1"/>"#));
-    assert_input_error(dir.path(), &["--model", &path], &[&path, "expected 2 actuators", "found 1"]);
+    let path = write(
+        dir.path(),
+        "one.xml",
+        &arm_xml("hinge", r#"<motor joint="q1" gear="1"/>"#),
+    );
+    assert_input_error(
+        dir.path(),
+        &["--model", &path],
+        &[&path, "expected 2 actuators", "found 1"],
+    );
 }
 
 #[test]
 fn geared_or_limited_or_position_actuators_are_rejected() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
-        (r#"<motor joint="q1" gear="2"/><motor joint="q2" gear="1"/>"#, "gear 2"),
-        (r#"<motor joint="q1" gear="1" ctrllimited="true" ctrlrange="-1 1"/><motor joint="q2"/>"#, "limits"),
-        (r#"<position joint="q1" kp="10"/><motor joint="q2"/>"#, "not a torque motor"),
-        (r#"<motor joint="q2"/><motor joint="q1"/>"#, "must drive joint 0"),
+        (
+            r#"<motor joint="q1" gear="2"/><motor joint="q2" gear="1"/>"#,
+            "gear 2",
+        ),
+        (
+            r#"<motor joint="q1" gear="1" ctrllimited="true" ctrlrange="-1 1"/><motor joint="q2"/>"#,
+            "limits",
+        ),
+        (
+            r#"<position joint="q1" kp="10"/><motor joint="q2"/>"#,
+            "not a torque motor",
+        ),
+        (
+            r#"<motor joint="q2"/><motor joint="q1"/>"#,
+            "must drive joint 0",
+        ),
     ];
     for (i, (acts, needle)) in cases.iter().enumerate() {
         let path = write(dir.path(), &format!("act{i}.xml"), &arm_xml("hinge", acts));
@@ -111,7 +163,11 @@ fn bad_iterations_and_duration_name_the_flag() {
         assert_input_error(dir.path(), &["--duration", v], &["--duration"]);
     }
     // Not a whole number of 1 ms samples.
-    assert_input_error(dir.path(), &["--duration", "1.0005"], &["--duration", "multiple of dt"]);
+    assert_input_error(
+        dir.path(),
+        &["--duration", "1.0005"],
+        &["--duration", "multiple of dt"],
+    );
 }
 
 #[test]
@@ -123,7 +179,11 @@ fn unwritable_output_folder_is_reported_before_the_run() {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(&out) && err.contains("output folder"), "{err}");
-    assert!(!stdout(&o).contains("k "), "the run started: {}", stdout(&o));
+    assert!(
+        !stdout(&o).contains("k "),
+        "the run started: {}",
+        stdout(&o)
+    );
 }
 
 /// Kv = 3000 with a 1 ms hold makes the sampled velocity loop unstable (Kv·dt = 3 > 2): the state

@@ -16,7 +16,15 @@ fn default_run_writes_the_documented_summary() {
     let o = mj_ilc(dir.path(), &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = stdout(&o);
-    let rows: Vec<&str> = text.lines().filter(|l| l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit())).collect();
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            l.trim_start()
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_digit())
+        })
+        .collect();
     assert_eq!(rows.len(), 20, "{text}");
     assert!(!dir.path().join("MUJOCO_LOG.TXT").exists());
 
@@ -39,7 +47,10 @@ fn default_run_writes_the_documented_summary() {
         assert_eq!(j["rms_error"].as_f64().unwrap(), l.rms_error);
         for n in 0..2 {
             assert_eq!(j["max_abs_error"][n].as_f64().unwrap(), l.max_abs_error[n]);
-            assert_eq!(j["max_abs_torque"][n].as_f64().unwrap(), l.max_abs_torque[n]);
+            assert_eq!(
+                j["max_abs_torque"][n].as_f64().unwrap(),
+                l.max_abs_torque[n]
+            );
         }
         assert_eq!(j["diverged"], false);
     }
@@ -51,13 +62,38 @@ fn default_run_writes_the_documented_summary() {
 fn flags_reach_the_scenario() {
     let dir = tempfile::tempdir().unwrap();
     let model = concat!(env!("CARGO_MANIFEST_DIR"), "/models/two_link.xml");
-    let args = ["--model", model, "--iterations", "3", "--eta", "2.5", "--kv", "140", "--kp", "16800", "--sigma", "110", "--duration", "2", "--out", "o"];
+    let args = [
+        "--model",
+        model,
+        "--iterations",
+        "3",
+        "--eta",
+        "2.5",
+        "--kv",
+        "140",
+        "--kp",
+        "16800",
+        "--sigma",
+        "110",
+        "--duration",
+        "2",
+        "--out",
+        "o",
+    ];
     let o = mj_ilc(dir.path(), &args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = summary(&dir.path().join("o"));
     assert_eq!(s["model"], model);
     let g = &s["scenario"]["gains"];
-    assert_eq!((g["kv"].as_f64(), g["kp"].as_f64(), g["sigma"].as_f64(), g["eta"].as_f64()), (Some(140.0), Some(16800.0), Some(110.0), Some(2.5)));
+    assert_eq!(
+        (
+            g["kv"].as_f64(),
+            g["kp"].as_f64(),
+            g["sigma"].as_f64(),
+            g["eta"].as_f64()
+        ),
+        (Some(140.0), Some(16800.0), Some(110.0), Some(2.5))
+    );
     assert_eq!(s["scenario"]["trajectory"]["duration"], 2.0);
     assert_eq!(s["iterations"].as_array().unwrap().len(), 3);
 }
@@ -66,7 +102,23 @@ fn flags_reach_the_scenario() {
 fn help_explains_every_flag_with_unit_and_default() {
     let dir = tempfile::tempdir().unwrap();
     let text = stdout(&mj_ilc(dir.path(), &["--help"]));
-    for needle in ["--model", "--iterations", "--out", "--kv", "--kp", "--sigma", "--eta", "--duration", "1/s", "N·m·s/rad", "default: 150", "default: 18000", "default: 120", "default: 3]", "default: 20"] {
+    for needle in [
+        "--model",
+        "--iterations",
+        "--out",
+        "--kv",
+        "--kp",
+        "--sigma",
+        "--eta",
+        "--duration",
+        "1/s",
+        "N·m·s/rad",
+        "default: 150",
+        "default: 18000",
+        "default: 120",
+        "default: 3]",
+        "default: 20",
+    ] {
         assert!(text.contains(needle), "--help lacks '{needle}':\n{text}");
     }
 }

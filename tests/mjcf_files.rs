@@ -8,7 +8,10 @@ use mj_ilc::plant::load_arm_model;
 
 fn mjcf_files() -> Vec<PathBuf> {
     let mut out = Vec::new();
-    let mut stack = vec![PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/models"))];
+    let mut stack = vec![PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models"
+    ))];
     while let Some(dir) = stack.pop() {
         for e in std::fs::read_dir(&dir).unwrap().flatten() {
             let p = e.path();
@@ -37,9 +40,18 @@ fn every_model_compiles_in_mujoco_compile() {
             .current_dir(tmp.path())
             .output()
             .expect("mujoco-compile is installed (Debian package libmujoco-samples; .ci/run installs it)");
-        let text = String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
-        assert!(o.status.success() && out.is_file(), "{}: {text}", f.display());
-        assert!(!text.to_lowercase().contains("error"), "{}: {text}", f.display());
+        let text =
+            String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.success() && out.is_file(),
+            "{}: {text}",
+            f.display()
+        );
+        assert!(
+            !text.to_lowercase().contains("error"),
+            "{}: {text}",
+            f.display()
+        );
     }
     assert!(!Path::new(&tmp.path().join("MUJOCO_LOG.TXT")).exists());
 }
@@ -50,6 +62,10 @@ fn every_model_passes_the_arm_check() {
     for f in mjcf_files() {
         let m = load_arm_model(Some(&f), 0.001).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(m.load_warning(), None, "{}", f.display());
-        assert!(m.uses_rk4(), "{}: the plants integrate with RK4", f.display());
+        assert!(
+            m.uses_rk4(),
+            "{}: the plants integrate with RK4",
+            f.display()
+        );
     }
 }

@@ -60,9 +60,18 @@ fn mujoco_mass_matrix(data: &Data<'_>) -> Matrix2<f64> {
 }
 
 fn assert_close_rel(what: &str, got: &[f64], want: &[f64], rel: f64) {
-    let diff: f64 = got.iter().zip(want).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+    let diff: f64 = got
+        .iter()
+        .zip(want)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
     let scale: f64 = want.iter().map(|b| b * b).sum::<f64>().sqrt();
-    assert!(diff <= rel * scale, "{what}: got {got:?}, want {want:?}, relative difference {:e}", diff / scale);
+    assert!(
+        diff <= rel * scale,
+        "{what}: got {got:?}, want {want:?}, relative difference {:e}",
+        diff / scale
+    );
 }
 
 #[test]
@@ -83,12 +92,18 @@ fn mass_matrix_matches_mj_full_m() {
 fn mass_matrix_check_sees_the_tip_inertia() {
     let model = model();
     let mut data = Data::new(&model);
-    let s = State { q: Vector2::new(0.3, 2.9), qd: Vector2::zeros() };
+    let s = State {
+        q: Vector2::new(0.3, 2.9),
+        qd: Vector2::zeros(),
+    };
     set_state(&mut data, &s);
     let mj = mujoco_mass_matrix(&data);
     let without = ArmParams::PAPER.mass_matrix(&s.q);
     let rel = (mj - without).norm() / without.norm();
-    assert!(rel > REL, "relative difference {rel:e} should exceed {REL:e}");
+    assert!(
+        rel > REL,
+        "relative difference {rel:e} should exceed {REL:e}"
+    );
 }
 
 #[test]
@@ -128,7 +143,11 @@ fn coriolis_is_half_the_velocity_jacobian_of_mujoco_bias() {
             jac.set_column(j, &((bp - bm) / (2.0 * h)));
         }
         let c = p.coriolis(&s.q, &s.qd);
-        assert!((jac / 2.0 - c).amax() < 1e-7, "½∂bias/∂q̇ = {}, C = {c}", jac / 2.0);
+        assert!(
+            (jac / 2.0 - c).amax() < 1e-7,
+            "½∂bias/∂q̇ = {}, C = {c}",
+            jac / 2.0
+        );
     }
 }
 
@@ -150,9 +169,14 @@ fn qacc_follows_equation_1() {
     }
 }
 
-fn run_all(plant: &mut dyn Plant, scenario: &Scenario) -> (Vec<IterationStats>, Vec<Vec<Vector2<f64>>>) {
+fn run_all(
+    plant: &mut dyn Plant,
+    scenario: &Scenario,
+) -> (Vec<IterationStats>, Vec<Vec<Vector2<f64>>>) {
     let mut traces = Vec::new();
-    let out = experiment::run(plant, scenario, &mut |_s, t: &Trace| traces.push(t.q.clone()));
+    let out = experiment::run(plant, scenario, &mut |_s, t: &Trace| {
+        traces.push(t.q.clone())
+    });
     assert!(out.divergence.is_none(), "{:?}", out.divergence);
     (out.iterations, traces)
 }
@@ -180,13 +204,29 @@ fn mujoco_and_analytic_plants_agree_over_the_paper_run() {
     for (a, b) in mj_q.iter().flatten().zip(an_q.iter().flatten()) {
         worst_q = worst_q.max((a - b).amax());
     }
-    assert!(worst_q < 1e-12, "max |q_mujoco − q_analytic| = {worst_q:e} rad");
+    assert!(
+        worst_q < 1e-12,
+        "max |q_mujoco − q_analytic| = {worst_q:e} rad"
+    );
     for (a, b) in mj_stats.iter().zip(&an_stats) {
         let rel = (a.rms_error - b.rms_error).abs() / b.rms_error;
-        assert!(rel < 1e-10, "k = {}: RMS {:e} (MuJoCo) vs {:e} (analytic)", a.k, a.rms_error, b.rms_error);
+        assert!(
+            rel < 1e-10,
+            "k = {}: RMS {:e} (MuJoCo) vs {:e} (analytic)",
+            a.k,
+            a.rms_error,
+            b.rms_error
+        );
         for j in 0..2 {
             let rel = (a.max_abs_error[j] - b.max_abs_error[j]).abs() / b.max_abs_error[j];
-            assert!(rel < 1e-10, "k = {}, joint {}: max|e| {:e} vs {:e}", a.k, j + 1, a.max_abs_error[j], b.max_abs_error[j]);
+            assert!(
+                rel < 1e-10,
+                "k = {}, joint {}: max|e| {:e} vs {:e}",
+                a.k,
+                j + 1,
+                a.max_abs_error[j],
+                b.max_abs_error[j]
+            );
         }
     }
 }
@@ -196,15 +236,24 @@ fn mujoco_and_analytic_plants_agree_over_the_paper_run() {
 /// iteration 2 must move by more than 100× the 1e-10 tolerance.
 #[test]
 fn plant_agreement_check_detects_a_small_mismatch() {
-    let scenario = Scenario { iterations: 2, ..Scenario::default() };
+    let scenario = Scenario {
+        iterations: 2,
+        ..Scenario::default()
+    };
     let model = model();
     let mut mj = MujocoPlant::new(&model).unwrap();
-    let wrong = ArmParams { g: 9.80, ..plant_params() };
+    let wrong = ArmParams {
+        g: 9.80,
+        ..plant_params()
+    };
     let mut an = AnalyticPlant::new(wrong, scenario.dt);
     let (a, _) = run_all(&mut mj, &scenario);
     let (b, _) = run_all(&mut an, &scenario);
     let rel = (a[1].rms_error - b[1].rms_error).abs() / b[1].rms_error;
-    assert!(rel > 1e-8, "a 0.1 % gravity error changed the RMS error by only {rel:e}");
+    assert!(
+        rel > 1e-8,
+        "a 0.1 % gravity error changed the RMS error by only {rel:e}"
+    );
 }
 
 /// The gains used above are the paper's, so the agreement covers the paper run itself.

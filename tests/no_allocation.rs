@@ -34,7 +34,11 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_for(plant: &mut dyn Plant, duration: f64, iterations: usize) -> usize {
-    let s = Scenario { trajectory: TrajectorySpec { duration }, iterations, ..Scenario::default() };
+    let s = Scenario {
+        trajectory: TrajectorySpec { duration },
+        iterations,
+        ..Scenario::default()
+    };
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     let out = experiment::run(plant, &s, &mut |_, _| {});
     let after = ALLOCATIONS.load(Ordering::Relaxed);
@@ -51,7 +55,13 @@ fn loop_does_not_allocate_per_step_or_per_iteration() {
     let mut mj = MujocoPlant::new(&model).unwrap();
     let short = allocations_for(&mut mj, 1.0, 2);
     let long = allocations_for(&mut mj, 4.0, 5);
-    assert_eq!(short, long, "allocations: {short} for 2×1000 steps, {long} for 5×4000 steps");
+    assert_eq!(
+        short, long,
+        "allocations: {short} for 2×1000 steps, {long} for 5×4000 steps"
+    );
     let mut an = AnalyticPlant::new(mj_ilc::dynamics::ArmParams::PAPER, 0.001);
-    assert_eq!(allocations_for(&mut an, 1.0, 2), allocations_for(&mut an, 4.0, 5));
+    assert_eq!(
+        allocations_for(&mut an, 1.0, 2),
+        allocations_for(&mut an, 4.0, 5)
+    );
 }

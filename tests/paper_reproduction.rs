@@ -18,9 +18,21 @@ fn paper_run_converges() {
     let rms: Vec<f64> = out.iterations.iter().map(|s| s.rms_error).collect();
     assert_eq!(rms.len(), 20);
     for (k, w) in rms.windows(2).enumerate() {
-        assert!(w[1] < w[0], "RMS error grew from k = {} ({:e}) to k = {} ({:e})", k + 1, w[0], k + 2, w[1]);
+        assert!(
+            w[1] < w[0],
+            "RMS error grew from k = {} ({:e}) to k = {} ({:e})",
+            k + 1,
+            w[0],
+            k + 2,
+            w[1]
+        );
     }
-    assert!(rms[19] < rms[0] / 3.0, "k = 20: {:e}, k = 1: {:e}", rms[19], rms[0]);
+    assert!(
+        rms[19] < rms[0] / 3.0,
+        "k = 20: {:e}, k = 1: {:e}",
+        rms[19],
+        rms[0]
+    );
 }
 
 /// Without the disturbance and with d̂ = 0, law (16) still leaves G unmodelled, so the first
@@ -31,11 +43,17 @@ fn paper_run_converges() {
 fn disturbance_dominates_the_first_iteration() {
     let model = load_arm_model(None, 0.001).unwrap();
     let mut plant = MujocoPlant::new(&model).unwrap();
-    let one = Scenario { iterations: 1, ..Scenario::default() };
+    let one = Scenario {
+        iterations: 1,
+        ..Scenario::default()
+    };
     let mut quiet = one.clone();
     quiet.disturbance.scale = 0.0;
     let with_d = experiment::run(&mut plant, &one, &mut |_, _| {}).iterations[0].rms_error;
     let without = experiment::run(&mut plant, &quiet, &mut |_, _| {}).iterations[0].rms_error;
     assert!(without > 0.0);
-    assert!(with_d > 3.0 * without, "with d: {with_d:e}, without: {without:e}");
+    assert!(
+        with_d > 3.0 * without,
+        "with d: {with_d:e}, without: {without:e}"
+    );
 }

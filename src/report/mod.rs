@@ -103,13 +103,13 @@ pub fn table_header() -> String {
 /// One row of the per-iteration table.
 pub fn table_row(s: &IterationStats) -> String {
     let mut row = format!(
-        "{:>5}  {:>12.5e}  {:>12.5e}  {:>12.5e}  {:>11.4}  {:>11.4}",
+        "{:>5}  {:>12.5e}  {:>12.5e}  {:>12.5e}  {:>11}  {:>11}",
         s.k,
         s.max_abs_error[0],
         s.max_abs_error[1],
         s.rms_error,
-        s.max_abs_torque[0],
-        s.max_abs_torque[1]
+        torque(s.max_abs_torque[0]),
+        torque(s.max_abs_torque[1])
     );
     if s.diverged {
         let _ = write!(row, "  diverged");
