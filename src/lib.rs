@@ -7,6 +7,7 @@
 //! [`experiment`] (the iteration loop), [`report`] (output).
 #![deny(missing_docs, rust_2018_idioms)]
 
+pub mod analysis;
 pub mod control;
 pub mod disturbance;
 pub mod dynamics;
@@ -15,4 +16,5 @@ pub mod mujoco;
 pub mod plant;
 pub mod report;
 pub mod scenario;
+pub mod study;
 pub mod trajectory;

@@ -3,7 +3,7 @@
 //! Every key has the paper's value as its default, so `{}` is the paper's scenario. Unknown keys
 //! are rejected. [`Scenario::validate`] names the key path of the first bad value.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +22,38 @@ pub struct InvalidValue {
     pub value: String,
     /// What is allowed.
     pub expected: String,
+}
+
+/// Why a scenario file could not be used. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The file cannot be read.
+    #[error("{path}: cannot read the scenario file: {reason}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The file is not JSON, or a key is unknown or of the wrong type.
+    #[error("{path}: {key}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// Key path of the problem (`.` for the top level), e.g. `gains.eta`.
+        key: String,
+        /// What is wrong and what is expected.
+        message: String,
+    },
+    /// A value is out of range.
+    #[error("{path}: {invalid}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The key, value and allowed range.
+        invalid: InvalidValue,
+    },
 }
 
 /// The plant to simulate.
@@ -200,6 +232,55 @@ impl Scenario {
             scale: self.disturbance.scale,
             joints: self.disturbance.sines.clone().unwrap_or(paper.joints),
         }
+    }
+
+    /// Reads a scenario from a JSON file: either a scenario object, or a `summary.json` written by
+    /// `mj_ilc` (its `"scenario"` member is used, so any result can be re-run from its own output).
+    /// Missing keys take the paper's values. A relative `plant.model` is resolved against the
+    /// file's folder. The result is validated.
+    pub fn from_json_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        let parse_err = |key: String, message: String| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            key,
+            message,
+        };
+        let value: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| parse_err(".".into(), format!("not valid JSON: {e}")))?;
+        let is_summary = value.get("mujoco_version").is_some() && value.get("scenario").is_some();
+        let (value, prefix) = if is_summary {
+            (value["scenario"].clone(), "scenario.")
+        } else {
+            (value, "")
+        };
+        let mut scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+            let key = e.path().to_string();
+            let key = if key == "." {
+                prefix.trim_end_matches('.').to_string()
+            } else {
+                format!("{prefix}{key}")
+            };
+            parse_err(
+                if key.is_empty() { ".".into() } else { key },
+                e.into_inner().to_string(),
+            )
+        })?;
+        if let Some(model) = &scenario.plant.model {
+            if model.is_relative() {
+                let base = path.parent().unwrap_or(Path::new(""));
+                scenario.plant.model = Some(base.join(model));
+            }
+        }
+        scenario
+            .validate()
+            .map_err(|invalid| ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                invalid,
+            })?;
+        Ok(scenario)
     }
 
     /// Checks every value; the error names the first bad key.

@@ -4,9 +4,11 @@
 //! (a zero-order hold at the control period), so the two can be compared sample for sample.
 
 mod analytic;
+mod catalog;
 mod mujoco_arm;
 
 pub use analytic::AnalyticPlant;
+pub use catalog::{PlantVariant, PLANTS};
 pub use mujoco_arm::{
     check_arm_model, load_arm_model, ModelError, MujocoPlant, BUILTIN_MODEL_NAME, BUILTIN_MODEL_XML,
 };

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::experiment::{Divergence, IterationStats, RunOutcome};
+use crate::experiment::{Divergence, IterationStats};
 use crate::scenario::Scenario;
+use crate::study::Study;
 
 /// Why output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -35,16 +36,15 @@ pub struct Summary<'a> {
     pub mujoco_warnings: Vec<(&'static str, u32)>,
     /// One entry per iteration.
     pub iterations: &'a [IterationStats],
+    /// Per iteration, relative error of the learned d̂ against the torque the controller's model is
+    /// missing along the motion flown (see `analysis::MissingTorque`).
+    pub dhat_error: &'a [f64],
 }
 
 impl<'a> Summary<'a> {
-    /// The summary of `outcome`.
-    pub fn new(
-        scenario: &'a Scenario,
-        model: String,
-        outcome: &'a RunOutcome,
-        mujoco_warnings: Vec<(&'static str, u32)>,
-    ) -> Self {
+    /// The summary of `study`, a run of `scenario` on the plant `model`.
+    pub fn new(scenario: &'a Scenario, model: String, study: &'a Study) -> Self {
+        let outcome = &study.outcome;
         Summary {
             mujoco_version: crate::mujoco::version_string(),
             model,
@@ -55,8 +55,9 @@ impl<'a> Summary<'a> {
                 "completed"
             },
             divergence: outcome.divergence.as_ref(),
-            mujoco_warnings,
+            mujoco_warnings: study.mujoco_warnings.clone(),
             iterations: &outcome.iterations,
+            dhat_error: &study.dhat_error,
         }
     }
 }

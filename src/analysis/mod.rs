@@ -1,0 +1,5 @@
+//! Checks of what the controller learned, against the simulator's own physics.
+
+mod dhat;
+
+pub use dhat::MissingTorque;
