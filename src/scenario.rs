@@ -248,8 +248,22 @@ impl Scenario {
             key,
             message,
         };
-        let value: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| parse_err(".".into(), format!("not valid JSON: {e}")))?;
+        let value: serde_json::Value = match serde_json::from_str(&text) {
+            Ok(v) => v,
+            Err(e) => {
+                // Reading straight into the scenario locates errors the generic parse cannot
+                // (e.g. a number too large for f64) at their key path.
+                let mut de = serde_json::Deserializer::from_str(&text);
+                return Err(
+                    match serde_path_to_error::deserialize::<_, Scenario>(&mut de) {
+                        Err(pe) if !matches!(pe.path().to_string().as_str(), "." | "?") => {
+                            parse_err(pe.path().to_string(), pe.into_inner().to_string())
+                        }
+                        _ => parse_err(".".into(), format!("not valid JSON: {e}")),
+                    },
+                );
+            }
+        };
         let is_summary = value.get("mujoco_version").is_some() && value.get("scenario").is_some();
         let (value, prefix) = if is_summary {
             (value["scenario"].clone(), "scenario.")

@@ -122,3 +122,43 @@ fn help_explains_every_flag_with_unit_and_default() {
         assert!(text.contains(needle), "--help lacks '{needle}':\n{text}");
     }
 }
+
+/// `mj_ilc robustness` runs the nominal arm and every plant, with and without the disturbance,
+/// prints one row each and writes robustness.json with the same rows.
+#[test]
+fn robustness_report_covers_every_plant_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &["robustness", "--iterations", "3", "--out", "r"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = stdout(&o);
+    let n = mj_ilc::plant::PLANTS.len();
+    let v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("r/robustness.json")).unwrap(),
+    )
+    .unwrap();
+    let rows = v["plants"].as_array().unwrap();
+    assert_eq!(rows.len(), 2 * n);
+    for p in mj_ilc::plant::PLANTS {
+        for d in ["on", "off"] {
+            let row = rows
+                .iter()
+                .find(|r| r["plant"] == p.name && r["disturbance"] == d)
+                .unwrap_or_else(|| panic!("{} {d}", p.name));
+            assert_eq!(row["status"], "completed");
+            assert_eq!(row["rms_error"].as_array().unwrap().len(), 3);
+            let ratio =
+                row["rms_error_last"].as_f64().unwrap() / row["rms_error_first"].as_f64().unwrap();
+            assert_eq!(row["ratio"].as_f64().unwrap(), ratio);
+        }
+        assert_eq!(
+            text.lines()
+                .filter(|l| l.split_whitespace().next() == Some(p.name))
+                .count(),
+            2,
+            "{text}"
+        );
+    }
+}

@@ -7,7 +7,7 @@ use crate::dynamics::ArmParams;
 
 /// The gains of law (16) and (17); each is a scalar times the identity, as in the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Gains {
     /// Kv = kv·I, 1/s.
     pub kv: f64,

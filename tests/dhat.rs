@@ -1,0 +1,61 @@
+//! What d̂ learns, checked against MuJoCo's own physics.
+
+use mj_ilc::analysis::MissingTorque;
+use mj_ilc::experiment::{self, Trace};
+use mj_ilc::plant::{load_arm_model, MujocoPlant};
+use mj_ilc::scenario::Scenario;
+use mj_ilc::study;
+
+/// On the nominal plant the torque the controller's model misses is exactly G(q) + d(t) (law (16)
+/// leaves G out; the plant differs from the model only by the 1e-6 kg·m² tip inertias). Computing
+/// it from mj_inverse on the recorded states must give that back. What remains: q̈ taken by central
+/// differences of q̇, with truncation error ~dt²·|d³q/dt³|/6 ~ 1e-6·10/6 rad/s² (times M ~ 1–5
+/// kg·m², ~1e-5 N·m), and the tip inertias, 1e-6 kg·m² × |q̈| ≲ 1e-5 N·m; against d + G of ~100 N·m
+/// RMS that is ~1e-7. Bound 1e-6 relative; measured 1.4e-8. A sign error in d, or G missing, would
+/// be off by order one.
+#[test]
+fn missing_torque_on_the_nominal_plant_is_gravity_plus_disturbance() {
+    let scenario = Scenario {
+        iterations: 1,
+        ..Scenario::default()
+    };
+    let model = load_arm_model(None, scenario.dt).unwrap();
+    let mut plant = MujocoPlant::new(&model).unwrap();
+    let mut trace = Trace::default();
+    experiment::run(&mut plant, &scenario, &mut |_, t| trace = t.clone());
+    let mut checker = MissingTorque::new(&model, scenario.nominal.params());
+    let mut got = Vec::new();
+    checker.along(&trace, scenario.dt, &mut got);
+    let p = scenario.nominal.params();
+    let (mut num, mut den) = (0.0, 0.0);
+    for (i, g) in got.iter().enumerate() {
+        let want = p.gravity(&trace.q[i]) + trace.d[i];
+        num += (g - want).norm_squared();
+        den += want.norm_squared();
+    }
+    let rel = (num / den).sqrt();
+    assert!(rel < 1e-6, "‖d* − (G + d)‖ / ‖G + d‖ = {rel:e}");
+}
+
+/// d̂ learns what the model is missing: its relative error is exactly 1 at k = 1 (d̂ = 0) and
+/// falls at every iteration of the paper run. (It is still ~0.86 at k = 20: with η = 3 the law
+/// learns slowly; see the README.)
+#[test]
+fn dhat_error_decreases_every_iteration() {
+    let scenario = Scenario::default();
+    let model = load_arm_model(None, scenario.dt).unwrap();
+    let result = study::run(&scenario, &model, &mut |_| {}).unwrap();
+    let e = &result.dhat_error;
+    assert_eq!(e.len(), 20);
+    assert_eq!(e[0], 1.0);
+    for k in 1..20 {
+        assert!(
+            e[k] < e[k - 1],
+            "dhat_error rose from k={} ({}) to k={} ({})",
+            k,
+            e[k - 1],
+            k + 1,
+            e[k]
+        );
+    }
+}

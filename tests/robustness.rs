@@ -1,0 +1,90 @@
+//! The learning law held to account on plants that differ from the controller's model: every
+//! plant of models/plants/ (and the nominal arm), with the paper's disturbance and without it.
+//!
+//! Bounds, the issue's: no divergence over the 20 iterations; RMS error at k = 20 at most half of
+//! k = 1; RMS error strictly decreasing over the last five iterations. None is loosened per plant.
+//! Measured (see README): k = 20 / k = 1 ratios 0.17–0.18 with d, 0.34–0.46 without.
+
+use mj_ilc::mujoco::Model;
+use mj_ilc::plant::{check_arm_model, PlantVariant};
+use mj_ilc::scenario::Scenario;
+use mj_ilc::study;
+
+fn check(plant: &str, disturbance: bool) {
+    let variant = PlantVariant::find(plant).expect("plant is in the catalogue");
+    let mut model = Model::from_xml_str(&format!("{plant}.xml"), variant.xml).unwrap();
+    check_arm_model(&model).unwrap();
+    let mut scenario = Scenario::default();
+    model.set_timestep(scenario.dt);
+    if !disturbance {
+        scenario.disturbance.scale = 0.0;
+    }
+    let result = study::run(&scenario, &model, &mut |_| {}).unwrap();
+    assert!(
+        result.outcome.divergence.is_none(),
+        "{plant}: {:?}",
+        result.outcome.divergence
+    );
+    let rms: Vec<f64> = result
+        .outcome
+        .iterations
+        .iter()
+        .map(|s| s.rms_error)
+        .collect();
+    assert_eq!(rms.len(), 20);
+    assert!(
+        rms[19] <= 0.5 * rms[0],
+        "{plant} (d {disturbance}): RMS k=20 {:e} vs k=1 {:e}",
+        rms[19],
+        rms[0]
+    );
+    for k in 15..19 {
+        assert!(
+            rms[k + 1] < rms[k],
+            "{plant} (d {disturbance}): RMS grew from k={} ({:e}) to k={} ({:e})",
+            k + 1,
+            rms[k],
+            k + 2,
+            rms[k + 1]
+        );
+    }
+}
+
+macro_rules! plant_tests {
+    ($($name:ident),* $(,)?) => {
+        mod with_disturbance {
+            $( #[test] fn $name() { super::check(stringify!($name), true); } )*
+        }
+        mod without_disturbance {
+            $( #[test] fn $name() { super::check(stringify!($name), false); } )*
+        }
+    };
+}
+
+plant_tests!(
+    nominal,
+    mass_plus20,
+    mass_minus20,
+    mass_double,
+    payload,
+    damping,
+    damping_strong,
+    friction,
+    friction_strong,
+    armature,
+    distributed,
+    combined,
+);
+
+/// Every plant of the catalogue is covered above (the macro list must name them all).
+#[test]
+fn every_catalogued_plant_is_tested() {
+    let src = include_str!("robustness.rs");
+    for p in mj_ilc::plant::PLANTS {
+        assert!(
+            src.contains(&format!("    {},\n", p.name)),
+            "{} has no robustness test",
+            p.name
+        );
+    }
+}
