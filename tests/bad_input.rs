@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{arm_xml, mj_ilc, stderr, stdout, summary, TWO_MOTORS};
+use common::{arm_xml, mj_ilc, stderr, stdout, summary, write, TWO_MOTORS};
 use std::path::Path;
 
 /// Asserts a clean input error: exit code 2, `needles` in stderr, no panic text, nothing written.
@@ -42,12 +42,6 @@ fn assert_input_error(dir: &Path, args: &[&str], needles: &[&str]) {
         !dir.join("MUJOCO_LOG.TXT").exists(),
         "MuJoCo wrote a log file"
     );
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_string()
 }
 
 #[test]

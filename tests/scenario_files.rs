@@ -3,17 +3,11 @@
 
 mod common;
 
-use common::{arm_xml, mj_ilc, stderr, summary};
+use common::{arm_xml, mj_ilc, stderr, summary, write};
 use mj_ilc::plant::load_arm_model;
 use mj_ilc::scenario::Scenario;
 use mj_ilc::study;
 use std::path::Path;
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_string()
-}
 
 /// A bad scenario file: exit 2, one line on stderr naming the file and `needles`, nothing written.
 fn assert_config_error(json: &str, needles: &[&str]) {

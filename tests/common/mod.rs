@@ -53,3 +53,10 @@ pub fn arm_xml(joint_type: &str, actuators: &str) -> String {
 
 /// Two plain gear-1 motors.
 pub const TWO_MOTORS: &str = r#"<motor joint="q1" gear="1"/><motor joint="q2" gear="1"/>"#;
+
+/// Writes `text` to `dir/name` and returns the path as a string.
+pub fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
