@@ -2,7 +2,7 @@
 //! "Trajectory tracking control of robot manipulators using disturbance observer based iterative
 //! learning law" on a two-link arm stepped by MuJoCo 2.2.
 //!
-//! Layers, from the ground up: [`mujoco`] (the C library, the only `unsafe`), [`dynamics`],
+//! Layers, from the ground up: [`mujoco`] (the C library; all FFI lives there), [`dynamics`],
 //! [`trajectory`], [`disturbance`] (pure math), [`plant`] and [`control`], [`scenario`],
 //! [`experiment`] (the iteration loop), [`report`] (output).
 #![deny(missing_docs, rust_2018_idioms)]
