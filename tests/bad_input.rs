@@ -88,26 +88,24 @@ fn three_link_arm_is_rejected() {
     );
 }
 
+/// Wrong joint kinds or actuator counts: each named in the error with what was found.
 #[test]
-fn slide_joints_are_rejected() {
+fn wrong_joints_or_actuator_count_are_rejected() {
     let dir = tempfile::tempdir().unwrap();
-    let path = write(dir.path(), "slide.xml", &arm_xml("slide", TWO_MOTORS));
-    assert_input_error(dir.path(), &["--model", &path], &[&path, "hinge"]);
-}
-
-#[test]
-fn one_actuator_is_rejected() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = write(
-        dir.path(),
-        "one.xml",
-        &arm_xml("hinge", r#"<motor joint="q1" gear="1"/>"#),
-    );
-    assert_input_error(
-        dir.path(),
-        &["--model", &path],
-        &[&path, "expected 2 actuators", "found 1"],
-    );
+    let cases = [
+        ("slide.xml", arm_xml("slide", TWO_MOTORS), vec!["hinge"]),
+        (
+            "one.xml",
+            arm_xml("hinge", r#"<motor joint="q1" gear="1"/>"#),
+            vec!["expected 2 actuators", "found 1"],
+        ),
+    ];
+    for (name, xml, needles) in &cases {
+        let path = write(dir.path(), name, xml);
+        let mut all = vec![path.as_str()];
+        all.extend(needles.iter().copied());
+        assert_input_error(dir.path(), &["--model", &path], &all);
+    }
 }
 
 #[test]

@@ -5,17 +5,14 @@
 //! k = 1; RMS error strictly decreasing over the last five iterations. None is loosened per plant.
 //! Measured (see README): k = 20 / k = 1 ratios 0.17–0.18 with d, 0.34–0.46 without.
 
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::{check_arm_model, PlantVariant};
+use mj_ilc::plant::PlantVariant;
 use mj_ilc::scenario::Scenario;
 use mj_ilc::study;
 
 fn check(plant: &str, disturbance: bool) {
     let variant = PlantVariant::find(plant).expect("plant is in the catalogue");
-    let mut model = Model::from_xml_str(&format!("{plant}.xml"), variant.xml).unwrap();
-    check_arm_model(&model).unwrap();
     let mut scenario = Scenario::default();
-    model.set_timestep(scenario.dt);
+    let model = variant.load(scenario.dt).unwrap_or_else(|e| panic!("{e}"));
     if !disturbance {
         scenario.disturbance.scale = 0.0;
     }

@@ -10,8 +10,7 @@ use clap::{Args, Parser, Subcommand};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::{check_arm_model, load_arm_model, PlantVariant, BUILTIN_MODEL_NAME, PLANTS};
+use mj_ilc::plant::{load_arm_model, PlantVariant, BUILTIN_MODEL_NAME, PLANTS};
 use mj_ilc::report::{self, Summary};
 use mj_ilc::scenario::Scenario;
 use mj_ilc::study::{self, Study};
@@ -282,10 +281,7 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let rows: Result<Vec<RobustnessRow>, String> = jobs
         .par_iter()
         .map(|&(variant, on)| {
-            let mut model = Model::from_xml_str(&format!("{}.xml", variant.name), variant.xml)
-                .map_err(|e| e.to_string())?;
-            check_arm_model(&model).map_err(|e| format!("{}: {e}", variant.name))?;
-            model.set_timestep(base.dt);
+            let model = variant.load(base.dt).map_err(|e| e.to_string())?;
             let mut scenario = base.clone();
             scenario.plant.model = None;
             if !on {

@@ -41,6 +41,16 @@ pub const PLANTS: &[PlantVariant] = variants! {
 };
 
 impl PlantVariant {
+    /// The compiled model, checked as an arm, with timestep `dt` (s).
+    pub fn load(&self, dt: f64) -> Result<crate::mujoco::Model, super::ModelError> {
+        super::load_arm_xml(
+            &format!("{}.xml", self.name),
+            self.xml,
+            &format!("builtin:{}", self.name),
+            dt,
+        )
+    }
+
     /// The variant named `name`, if any.
     pub fn find(name: &str) -> Option<&'static PlantVariant> {
         PLANTS.iter().find(|p| p.name == name)

@@ -10,7 +10,8 @@ mod mujoco_arm;
 pub use analytic::AnalyticPlant;
 pub use catalog::{PlantVariant, PLANTS};
 pub use mujoco_arm::{
-    check_arm_model, load_arm_model, ModelError, MujocoPlant, BUILTIN_MODEL_NAME, BUILTIN_MODEL_XML,
+    check_arm_model, load_arm_model, load_arm_xml, ModelError, MujocoPlant, BUILTIN_MODEL_NAME,
+    BUILTIN_MODEL_XML,
 };
 
 use nalgebra::Vector2;

@@ -143,14 +143,28 @@ pub enum ModelError {
 /// Loads the plant model (`None`: the built-in arm), checks it with [`check_arm_model`], and sets
 /// its timestep to the control period `dt` (s), so that one plant step is one control sample.
 pub fn load_arm_model(path: Option<&std::path::Path>, dt: f64) -> Result<Model, ModelError> {
-    let mut model = match path {
-        Some(p) => Model::from_xml_file(p)?,
-        None => Model::from_xml_str("two_link.xml", BUILTIN_MODEL_XML)?,
-    };
-    let name = path.map_or_else(
-        || BUILTIN_MODEL_NAME.to_string(),
-        |p| p.display().to_string(),
-    );
+    match path {
+        Some(p) => checked(Model::from_xml_file(p)?, p.display().to_string(), dt),
+        None => load_arm_xml("two_link.xml", BUILTIN_MODEL_XML, BUILTIN_MODEL_NAME, dt),
+    }
+}
+
+/// As [`load_arm_model`], for an MJCF document held in memory (a built-in plant): `file_name` is
+/// its name in MuJoCo's virtual file system, `display_name` how messages name it.
+pub fn load_arm_xml(
+    file_name: &str,
+    xml: &str,
+    display_name: &str,
+    dt: f64,
+) -> Result<Model, ModelError> {
+    checked(
+        Model::from_xml_str(file_name, xml)?,
+        display_name.to_string(),
+        dt,
+    )
+}
+
+fn checked(mut model: Model, name: String, dt: f64) -> Result<Model, ModelError> {
     check_arm_model(&model).map_err(|reason| ModelError::NotAnArm { path: name, reason })?;
     model.set_timestep(dt);
     Ok(model)
