@@ -3,6 +3,10 @@
 //! `MUJOCO_PREFIX` points at another install prefix (headers in `$MUJOCO_PREFIX/include/mujoco`,
 //! library in `$MUJOCO_PREFIX/lib`); without it the Debian locations are used. Debian ships no
 //! pkg-config file for MuJoCo, so none is consulted.
+//!
+//! It also embeds the font the PNG plots are drawn with: DejaVu Sans from Debian's
+//! `fonts-dejavu-core` (or the TrueType file `MJ_ILC_FONT` names), so the binary draws text on any
+//! machine without looking for fonts at run time.
 
 use std::env;
 use std::path::PathBuf;
@@ -59,10 +63,42 @@ fn main() {
             header.display()
         )),
     };
-    let out = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"))
-        .join("mujoco_bindings.rs");
+    let out_dir = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let out = out_dir.join("mujoco_bindings.rs");
     if let Err(e) = bindings.write_to_file(&out) {
         fail(&format!("cannot write {}: {e}", out.display()));
+    }
+    embed_plot_font(&out_dir);
+}
+
+const FONT_HINT: &str = "install the Debian package fonts-dejavu-core \
+(apt-get install -y fonts-dejavu-core), or set MJ_ILC_FONT to a TrueType font file";
+
+/// Copies the plot font to `$OUT_DIR/plot_font.ttf`, which `src/report/plots.rs` includes.
+fn embed_plot_font(out_dir: &std::path::Path) {
+    println!("cargo:rerun-if-env-changed=MJ_ILC_FONT");
+    let font = env::var_os("MJ_ILC_FONT").map_or_else(
+        || PathBuf::from("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"),
+        PathBuf::from,
+    );
+    println!("cargo:rerun-if-changed={}", font.display());
+    let bytes = match std::fs::read(&font) {
+        Ok(b) => b,
+        Err(e) => fail(&format!(
+            "the plot font {} cannot be read ({e}): {FONT_HINT}",
+            font.display()
+        )),
+    };
+    // A TrueType file starts with 0x00010000 or "true"; anything else would fail at run time.
+    if !(bytes.starts_with(&[0, 1, 0, 0]) || bytes.starts_with(b"true")) {
+        fail(&format!(
+            "{} is not a TrueType font: {FONT_HINT}",
+            font.display()
+        ));
+    }
+    let dst = out_dir.join("plot_font.ttf");
+    if let Err(e) = std::fs::write(&dst, bytes) {
+        fail(&format!("cannot write {}: {e}", dst.display()));
     }
 }
 

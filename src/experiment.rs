@@ -96,6 +96,20 @@ impl Trace {
         self.d.push(*d);
     }
 
+    /// Makes `self` a copy of `other`, reusing `self`'s buffers (no allocation once they are as
+    /// long as `other`'s).
+    pub fn copy_from(&mut self, other: &Trace) {
+        self.t.clone_from(&other.t);
+        self.q_desired.clone_from(&other.q_desired);
+        self.q.clone_from(&other.q);
+        self.qd.clone_from(&other.qd);
+        self.e.clone_from(&other.e);
+        self.ed.clone_from(&other.ed);
+        self.tau.clone_from(&other.tau);
+        self.dhat.clone_from(&other.dhat);
+        self.d.clone_from(&other.d);
+    }
+
     /// Number of samples recorded.
     pub fn len(&self) -> usize {
         self.t.len()

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::analysis::MissingTorque;
-use crate::experiment::{self, IterationStats, RunOutcome};
+use crate::experiment::{self, IterationStats, RunOutcome, Trace};
 use crate::mujoco::Model;
 use crate::plant::{MujocoPlant, Plant};
 use crate::scenario::Scenario;
@@ -23,11 +23,11 @@ pub struct Study {
 }
 
 /// Runs `scenario` on `model` (which must pass [`crate::plant::check_arm_model`]); `on_iteration`
-/// sees each iteration's figures as it completes.
+/// sees each iteration's figures and trace as it completes.
 pub fn run(
     scenario: &Scenario,
     model: &Model,
-    on_iteration: &mut dyn FnMut(&IterationStats),
+    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
 ) -> Result<Study, String> {
     let mut plant = MujocoPlant::new(model)?;
     let mut checker = MissingTorque::new(model, scenario.nominal.params());
@@ -37,7 +37,7 @@ pub fn run(
         if !stats.diverged {
             dhat_error.push(checker.relative_error(trace, scenario.dt, &mut scratch));
         }
-        on_iteration(stats);
+        on_iteration(stats, trace);
     });
     Ok(Study {
         outcome,

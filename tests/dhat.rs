@@ -44,7 +44,7 @@ fn missing_torque_on_the_nominal_plant_is_gravity_plus_disturbance() {
 fn dhat_error_decreases_every_iteration() {
     let scenario = Scenario::default();
     let model = load_arm_model(None, scenario.dt).unwrap();
-    let result = study::run(&scenario, &model, &mut |_| {}).unwrap();
+    let result = study::run(&scenario, &model, &mut |_, _| {}).unwrap();
     let e = &result.dhat_error;
     assert_eq!(e.len(), 20);
     assert_eq!(e[0], 1.0);

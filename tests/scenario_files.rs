@@ -181,7 +181,7 @@ fn example_scenarios_run() {
         s.iterations = 2;
         let model = load_arm_model(s.plant.model.as_deref(), s.dt)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        let r = study::run(&s, &model, &mut |_| {}).unwrap();
+        let r = study::run(&s, &model, &mut |_, _| {}).unwrap();
         assert!(r.outcome.divergence.is_none(), "{}", p.display());
         n += 1;
     }

@@ -1,4 +1,12 @@
-//! What a run writes: the per-iteration table and `summary.json`.
+//! What a run writes: the per-iteration table, `summary.json`, the traces (CSV), the figures
+//! (PNG and SVG) and `index.html`.
+
+pub mod html;
+pub mod plots;
+mod run_files;
+pub mod trace_csv;
+
+pub use run_files::{OutputOptions, RunFiles};
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -79,18 +87,37 @@ pub fn prepare_output_dir(dir: &Path) -> Result<(), OutputError> {
 /// Writes `value` as pretty JSON to `path`, through a temporary file renamed into place, so a
 /// failed write leaves no partial file behind.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), OutputError> {
-    let err = |e: String| OutputError {
+    let mut text = serde_json::to_string_pretty(value).map_err(|e| OutputError {
         path: path.to_path_buf(),
-        reason: e,
-    };
-    let mut text = serde_json::to_string_pretty(value).map_err(|e| err(e.to_string()))?;
+        reason: e.to_string(),
+    })?;
     text.push('\n');
-    let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, text).map_err(|e| err(e.to_string()))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        err(e.to_string())
-    })
+    write_text(path, &text)
+}
+
+/// Writes `text` to `path` through a temporary file renamed into place.
+pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
+    write_via_temp(path, |tmp| std::fs::write(tmp, text))
+}
+
+/// Lets `write` fill a temporary file beside `path`, then renames it into place; on any failure
+/// the temporary file is removed, so no partial file is left behind.
+fn write_via_temp(
+    path: &Path,
+    write: impl FnOnce(&Path) -> std::io::Result<()>,
+) -> Result<(), OutputError> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    let tmp = path.with_file_name(name);
+    write(&tmp)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            OutputError {
+                path: path.to_path_buf(),
+                reason: e.to_string(),
+            }
+        })
 }
 
 /// The header of the per-iteration table.

@@ -1,0 +1,187 @@
+//! `index.html`: one page with the run's status, its figures (the PNG files beside it, each a link
+//! to its SVG), the per-iteration table, links to the traces and the scenario. It needs no server
+//! and no network: open it from the file system.
+//!
+//! A short script checks, once the page has loaded, that every figure was found and decoded, and
+//! says so at the top of the page (and in `data-figures` on `<body>`, for automated checks).
+
+use std::fmt::Write as _;
+
+use super::Summary;
+
+/// A figure as the page shows it.
+#[derive(Debug, Clone)]
+pub struct PageFigure {
+    /// File name of the PNG, relative to the page.
+    pub png: String,
+    /// File name of the SVG, relative to the page.
+    pub svg: String,
+    /// Caption (the figure's title).
+    pub caption: String,
+}
+
+/// What the page shows besides the summary.
+#[derive(Debug, Clone)]
+pub struct Page<'a> {
+    /// Names the scenario (title of the page).
+    pub label: &'a str,
+    /// The figures; empty when plots were skipped.
+    pub figures: &'a [PageFigure],
+    /// `true` if plots were skipped on purpose (`--no-plots`).
+    pub plots_skipped: bool,
+    /// File names of the trace CSVs, relative to the page.
+    pub traces: &'a [String],
+}
+
+const STYLE: &str = "body{font-family:sans-serif;margin:1.5em auto;max-width:1040px;color:#222}\
+h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #ccc}\
+table{border-collapse:collapse;font-size:.9em}td,th{padding:2px 10px;text-align:right;\
+border-bottom:1px solid #eee}th{background:#f4f4f4}td.l,th.l{text-align:left}\
+figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555}\
+pre{background:#f7f7f7;padding:.8em;overflow-x:auto;font-size:.85em}\
+.ok{color:#070}.bad{color:#b00;font-weight:bold}";
+
+const CHECK_SCRIPT: &str = "window.addEventListener('load',function(){\
+var imgs=document.querySelectorAll('img'),ok=0,missing=[];\
+imgs.forEach(function(i){if(i.complete&&i.naturalWidth>0){ok++}else{missing.push(i.getAttribute('src'))}});\
+var s=document.getElementById('figure-check');\
+document.body.setAttribute('data-figures',ok+'/'+imgs.length);\
+if(!s){return}\
+if(missing.length===0){s.textContent='All '+imgs.length+' figures loaded.';s.className='ok'}\
+else{s.textContent='Figures not found: '+missing.join(', ');s.className='bad'}});";
+
+/// The page, as HTML text.
+pub fn render(summary: &Summary<'_>, page: &Page<'_>) -> String {
+    let mut h = String::with_capacity(16 * 1024 + 200 * summary.iterations.len());
+    let title = format!("mj_ilc: {}", page.label);
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
+        esc(&title),
+        esc(&title)
+    );
+    status_section(&mut h, summary);
+    figures_section(&mut h, page);
+    iteration_table(&mut h, summary);
+    if !page.traces.is_empty() {
+        h.push_str("<h2>Traces</h2>\n<ul>\n");
+        for t in page.traces {
+            let _ = writeln!(h, "<li><a href=\"{0}\">{0}</a></li>", esc(t));
+        }
+        h.push_str("</ul>\n");
+    }
+    let scenario = serde_json::to_string_pretty(summary.scenario).unwrap_or_default();
+    let _ = write!(
+        h,
+        "<h2>Scenario</h2>\n<p>Re-run with <code>mj_ilc --config summary.json</code> \
+         in this folder.</p>\n<pre>{}</pre>\n<script>{CHECK_SCRIPT}</script>\n</body>\n</html>\n",
+        esc(&scenario)
+    );
+    h
+}
+
+fn status_section(h: &mut String, s: &Summary<'_>) {
+    let its = s.iterations;
+    let _ = write!(
+        h,
+        "<table>\n<tr><th class=\"l\">status</th><td class=\"l {}\">{}</td></tr>\n\
+         <tr><th class=\"l\">plant</th><td class=\"l\">{}</td></tr>\n\
+         <tr><th class=\"l\">MuJoCo</th><td class=\"l\">{}</td></tr>\n\
+         <tr><th class=\"l\">iterations run</th><td class=\"l\">{}</td></tr>\n",
+        if s.status == "completed" { "ok" } else { "bad" },
+        esc(s.status),
+        esc(&s.model),
+        esc(&s.mujoco_version),
+        its.len()
+    );
+    if let (Some(first), Some(last)) = (its.first(), its.last()) {
+        let _ = writeln!(
+            h,
+            "<tr><th class=\"l\">RMS error, k = 1 → {}</th><td class=\"l\">{:.5e} → {:.5e} rad</td></tr>",
+            last.k, first.rms_error, last.rms_error
+        );
+    }
+    if let Some(d) = s.divergence {
+        let _ = writeln!(
+            h,
+            "<tr><th class=\"l\">diverged</th><td class=\"l bad\">iteration {} at t = {:.3} s: {}</td></tr>",
+            d.k,
+            d.t,
+            esc(&d.reason)
+        );
+    }
+    h.push_str("</table>\n");
+}
+
+fn figures_section(h: &mut String, page: &Page<'_>) {
+    h.push_str("<h2>Figures</h2>\n");
+    if page.plots_skipped {
+        h.push_str("<p>Plots were skipped (<code>--no-plots</code>).</p>\n");
+        return;
+    }
+    h.push_str("<p id=\"figure-check\">Checking the figures…</p>\n");
+    for f in page.figures {
+        let _ = writeln!(
+            h,
+            "<figure><a href=\"{svg}\"><img src=\"{png}\" alt=\"{cap}\" width=\"1000\"></a>\
+             <figcaption>{cap} (<a href=\"{svg}\">SVG</a>)</figcaption></figure>",
+            svg = esc(&f.svg),
+            png = esc(&f.png),
+            cap = esc(&f.caption)
+        );
+    }
+}
+
+fn iteration_table(h: &mut String, s: &Summary<'_>) {
+    h.push_str(
+        "<h2>Per iteration</h2>\n<table>\n<tr><th>k</th><th>RMS e [rad]</th>\
+         <th>max|e1| [rad]</th><th>max|e2| [rad]</th><th>max|τ1| [N·m]</th>\
+         <th>max|τ2| [N·m]</th><th>d̂ error</th></tr>\n",
+    );
+    for (n, it) in s.iterations.iter().enumerate() {
+        let dhat = s
+            .dhat_error
+            .get(n)
+            .map_or("–".to_string(), |v| format!("{v:.4}"));
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.5e}</td><td>{:.4}</td>\
+             <td>{:.4}</td><td>{}</td></tr>",
+            it.k,
+            it.rms_error,
+            it.max_abs_error[0],
+            it.max_abs_error[1],
+            it.max_abs_torque[0],
+            it.max_abs_torque[1],
+            dhat
+        );
+    }
+    h.push_str("</table>\n");
+}
+
+/// Escapes text for HTML element content and attribute values.
+fn esc(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::esc;
+
+    #[test]
+    fn escapes_markup() {
+        assert_eq!(esc("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
+    }
+}
