@@ -10,8 +10,12 @@ use clap::{Args, Parser, Subcommand};
 use rayon::prelude::*;
 use serde::Serialize;
 
+mod progress;
+
+use progress::Progress;
+
 use mj_ilc::plant::{load_arm_model, PlantVariant, BUILTIN_MODEL_NAME, PLANTS};
-use mj_ilc::report::{self, Summary};
+use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
 use mj_ilc::scenario::Scenario;
 use mj_ilc::study::{self, Study};
 
@@ -81,9 +85,17 @@ struct RunArgs {
     #[arg(long, value_name = "PATH")]
     model: Option<PathBuf>,
 
-    /// Folder for summary.json; created if missing
+    /// Folder for summary.json, the traces, the figures and index.html; created if missing
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
+
+    /// Skip the figures (PNG and SVG); summary.json, the traces and index.html are still written
+    #[arg(long)]
+    no_plots: bool,
+
+    /// Also write trace_k<k>.csv for every k that is a multiple of K
+    #[arg(long, value_name = "K", value_parser = positive_count)]
+    trace_every: Option<usize>,
 
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -187,6 +199,28 @@ fn absolute_model_path(s: &mut Scenario) {
     }
 }
 
+/// Names the run in figure titles and the report page: the scenario file (or the paper's
+/// scenario) and the plant.
+fn run_label(args: &RunArgs, scenario: &Scenario) -> String {
+    let file_name = |p: &Path| {
+        p.file_name().map_or_else(
+            || p.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    };
+    let scenario_name = args
+        .scenario
+        .config
+        .as_deref()
+        .map_or_else(|| "paper's scenario".to_string(), file_name);
+    let plant = scenario
+        .plant
+        .model
+        .as_deref()
+        .map_or_else(|| "built-in two_link.xml".to_string(), file_name);
+    format!("{scenario_name}, plant {plant}")
+}
+
 fn run(args: &RunArgs) -> Result<(), Failure> {
     let mut scenario = build_scenario(&args.scenario, args.model.as_deref())?;
     let model =
@@ -199,22 +233,40 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
         || BUILTIN_MODEL_NAME.to_string(),
         |p| p.display().to_string(),
     );
+    let label = run_label(args, &scenario);
     absolute_model_path(&mut scenario);
 
+    let options = OutputOptions {
+        plots: !args.no_plots,
+        trace_every: args.trace_every,
+    };
+    let mut files = RunFiles::new(&args.out, options);
+    let progress = Progress::new(scenario.iterations, "iteration");
     println!("{}", report::table_header());
-    let result = study::run(&scenario, &model, &mut |stats| {
-        println!("{}", report::table_row(stats))
+    let result = study::run(&scenario, &model, &mut |stats, trace| {
+        progress.println(&report::table_row(stats));
+        progress.set(stats.k, format!("RMS {:.3e} rad", stats.rms_error));
+        files.observe(stats, trace);
     })
     .map_err(Failure::input)?;
+    progress.finish();
     let summary = Summary::new(&scenario, model_name, &result);
-    let path = args.out.join("summary.json");
-    report::write_json(&path, &summary).map_err(Failure::output)?;
+    let written = files
+        .finish(&summary, &label, scenario.nominal.params())
+        .map_err(Failure::output)?;
     if let Some(d) = &result.outcome.divergence {
         println!(
             "diverged in iteration {} at t = {:.3} s: {}",
             d.k, d.t, d.reason
         );
-        println!("wrote {}", path.display());
+    }
+    println!(
+        "wrote {} files to {}; open {}",
+        written.len(),
+        args.out.display(),
+        args.out.join("index.html").display()
+    );
+    if let Some(d) = &result.outcome.divergence {
         return Err(Failure {
             code: 3,
             message: format!(
@@ -223,7 +275,6 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
             ),
         });
     }
-    println!("wrote {}", path.display());
     Ok(())
 }
 
@@ -278,6 +329,7 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
         .iter()
         .flat_map(|p| [(p, true), (p, false)])
         .collect();
+    let progress = Progress::new(jobs.len(), "run");
     let rows: Result<Vec<RobustnessRow>, String> = jobs
         .par_iter()
         .map(|&(variant, on)| {
@@ -287,10 +339,12 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
             if !on {
                 scenario.disturbance.scale = 0.0;
             }
-            let result = study::run(&scenario, &model, &mut |_| {})?;
+            let result = study::run(&scenario, &model, &mut |_, _| {})?;
+            progress.inc();
             Ok(robustness_row(variant, on, &result))
         })
         .collect();
+    progress.finish();
     let rows = rows.map_err(Failure::output)?;
     println!(
         "{:<16} {:>4}  {:>11}  {:>11}  {:>7}  {:>11}  {:>9}  status",
