@@ -1,0 +1,70 @@
+//! `mj_ilc conditions`: the Theorem's constants and its four conditions for the scenario's gains,
+//! with the paper's constants and with the computed ones.
+
+use clap::Args;
+
+use mj_ilc::analysis::conditions::{self, ConditionsError, Options};
+
+use crate::{build_scenario, Failure, ScenarioArgs};
+
+#[derive(Debug, Args)]
+pub struct ConditionsArgs {
+    /// Print the result as JSON ("paper", "computed": constants and conditions with "lhs",
+    /// "rhs", "holds") instead of the table
+    #[arg(long)]
+    json: bool,
+
+    /// l_m for the paper's column (the paper omits it), kg·m²/rad [default: the computed one,
+    /// 0.7(1 + √2)]
+    #[arg(long, value_name = "L_M")]
+    l_m_paper: Option<f64>,
+
+    /// l_d for the paper's column (the paper omits it), N·m [default: the computed one, 75√6]
+    #[arg(long, value_name = "L_D")]
+    l_d_paper: Option<f64>,
+
+    /// V_m, the bound on ‖q̇‖, rad/s [default: sup ‖q̇_d(t)‖ of the trajectory]
+    #[arg(long, value_name = "V_M")]
+    v_m: Option<f64>,
+
+    /// l_u, the bound on ‖u‖ (assumption A4), N·m [default: the paper's 100]
+    #[arg(long, value_name = "L_U")]
+    l_u: Option<f64>,
+
+    /// Points per 2π of the configuration sweeps (refined after), 16 to 4096 [default: 360]
+    #[arg(long, value_name = "N")]
+    grid: Option<usize>,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+pub fn conditions(args: &ConditionsArgs) -> Result<(), Failure> {
+    let scenario = build_scenario(&args.scenario, None)?;
+    let defaults = Options::default();
+    let options = Options {
+        l_m_paper: args.l_m_paper.unwrap_or(defaults.l_m_paper),
+        l_d_paper: args.l_d_paper.unwrap_or(defaults.l_d_paper),
+        v_m: args.v_m.or(defaults.v_m),
+        l_u: args.l_u.unwrap_or(defaults.l_u),
+        grid: args.grid.unwrap_or(defaults.grid),
+    };
+    let report = conditions::assess(&scenario, &options).map_err(|e| match e {
+        ConditionsError::BadOption {
+            option,
+            value,
+            expected,
+        } => Failure::input(format!(
+            "--{} {value}: expected {expected}",
+            option.replace('_', "-")
+        )),
+        other => Failure::input(other),
+    })?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&report).map_err(Failure::output)?;
+        println!("{text}");
+    } else {
+        print!("{}", conditions::render_text(&report));
+    }
+    Ok(())
+}
