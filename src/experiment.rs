@@ -1,11 +1,14 @@
 //! The iteration loop: reset, step, record, learn.
 
 use nalgebra::Vector2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
 use crate::control::{Command, DobIlc, FeedbackLaw};
 use crate::plant::Plant;
-use crate::scenario::Scenario;
+use crate::scenario::{NoiseSpec, Scenario};
 
 /// Figures of one iteration, over the samples t_i = i·dt, i = 0..=N (both ends included).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -45,13 +48,14 @@ pub struct Trace {
     pub q: Vec<Vector2<f64>>,
     /// q̇(t_i), rad/s.
     pub qd: Vec<Vector2<f64>>,
-    /// e(t_i), rad.
+    /// e(t_i) = q_d − q of the true q, rad (what the controller saw differs by the measurement
+    /// noise, if any).
     pub e: Vec<Vector2<f64>>,
-    /// ė(t_i), rad/s.
+    /// ė(t_i) = q̇_d − q̇ of the true q̇, rad/s.
     pub ed: Vec<Vector2<f64>>,
     /// τ(t_i), N·m (the torque held over [t_i, t_{i+1})).
     pub tau: Vec<Vector2<f64>>,
-    /// d̂_k(t_i), N·m.
+    /// The feed-forward torque used, d̂_k(t_i), N·m.
     pub dhat: Vec<Vector2<f64>>,
     /// d(t_i), N·m.
     pub d: Vec<Vector2<f64>>,
@@ -89,8 +93,8 @@ impl Trace {
         self.q_desired.push(c.q_desired);
         self.q.push(*q);
         self.qd.push(*qd);
-        self.e.push(c.e);
-        self.ed.push(c.ed);
+        self.e.push(c.q_desired - q);
+        self.ed.push(c.qd_desired - qd);
         self.tau.push(c.tau);
         self.dhat.push(c.dhat);
         self.d.push(*d);
@@ -157,6 +161,92 @@ pub struct RunOutcome {
     pub divergence: Option<Divergence>,
 }
 
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Every iteration ran and the error stayed within [`DIVERGING_FACTOR`] of its minimum.
+    Completed,
+    /// Every iteration ran, but the RMS error grew past [`DIVERGING_FACTOR`] times its minimum
+    /// after reaching it (or became non-finite): the learning does not stay bounded.
+    Diverging,
+    /// The simulation itself diverged and the run stopped.
+    Diverged,
+}
+
+impl Status {
+    /// The name written in `summary.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Completed => "completed",
+            Status::Diverging => "diverging",
+            Status::Diverged => "diverged",
+        }
+    }
+}
+
+/// A run is [`Status::Diverging`] once its RMS error exceeds this factor times its minimum.
+pub const DIVERGING_FACTOR: f64 = 10.0;
+
+impl RunOutcome {
+    /// The iteration with the smallest RMS error, and that error (rad); `None` for no iteration.
+    /// A diverged iteration does not count.
+    pub fn best(&self) -> Option<(usize, f64)> {
+        self.iterations
+            .iter()
+            .filter(|s| !s.diverged && s.rms_error.is_finite())
+            .fold(None, |best: Option<(usize, f64)>, s| match best {
+                Some((_, e)) if e <= s.rms_error => best,
+                _ => Some((s.k, s.rms_error)),
+            })
+    }
+
+    /// How the run ended (see [`Status`]).
+    pub fn status(&self) -> Status {
+        if self.divergence.is_some() {
+            return Status::Diverged;
+        }
+        let Some((best_k, best)) = self.best() else {
+            return Status::Diverging;
+        };
+        let grew = self.iterations.iter().any(|s| {
+            !s.rms_error.is_finite()
+                || s.rms_error == f64::MAX
+                || (s.k > best_k && s.rms_error > DIVERGING_FACTOR * best)
+        });
+        if grew {
+            Status::Diverging
+        } else {
+            Status::Completed
+        }
+    }
+}
+
+/// Gaussian noise on the measured q and q̇, from a seeded generator (reproducible).
+struct Noise {
+    rng: ChaCha8Rng,
+    q: Normal<f64>,
+    qd: Normal<f64>,
+}
+
+impl Noise {
+    fn new(spec: &NoiseSpec) -> Option<Noise> {
+        Some(Noise {
+            rng: ChaCha8Rng::seed_from_u64(spec.seed?),
+            q: Normal::new(0.0, spec.q_std).ok()?,
+            qd: Normal::new(0.0, spec.qd_std).ok()?,
+        })
+    }
+
+    fn measure(&mut self, q: &Vector2<f64>, qd: &Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
+        let r = &mut self.rng;
+        (
+            q + Vector2::new(self.q.sample(r), self.q.sample(r)),
+            qd + Vector2::new(self.qd.sample(r), self.qd.sample(r)),
+        )
+    }
+}
+
 /// Runs `scenario.iterations` iterations of the DOB-ILC against `plant`. After each iteration
 /// `on_iteration` sees its figures and its full trace (which is reused for the next iteration, so
 /// memory stays at one trace plus the learned signal whatever the number of iterations).
@@ -178,10 +268,12 @@ pub fn run(
     let disturbance = scenario.disturbance();
     let mut controller = DobIlc::new(
         FeedbackLaw::new(scenario.nominal.params(), scenario.gains),
+        scenario.learning,
         trajectory,
         dt,
         n + 1,
     );
+    let mut noise = scenario.noise.as_ref().and_then(Noise::new);
     let start = trajectory.at(0.0);
     let q0 = start.q + Vector2::from(scenario.initial_offset);
 
@@ -194,7 +286,13 @@ pub fn run(
         for i in 0..=n {
             let t = i as f64 * dt;
             let (q, qd) = plant.state();
-            let cmd = controller.command(i, &q, &qd);
+            let cmd = match &mut noise {
+                Some(noise) => {
+                    let (qm, qdm) = noise.measure(&q, &qd);
+                    controller.command(i, &qm, &qdm)
+                }
+                None => controller.command(i, &q, &qd),
+            };
             let d = disturbance.at(t);
             trace.push(t, &q, &qd, &cmd, &d);
             if !cmd.tau.iter().all(|x| x.is_finite()) {
@@ -237,6 +335,47 @@ pub fn run(
 mod tests {
     use super::*;
 
+    fn outcome(rms: &[f64], diverged_at: Option<usize>) -> RunOutcome {
+        RunOutcome {
+            iterations: rms
+                .iter()
+                .enumerate()
+                .map(|(i, &e)| IterationStats {
+                    k: i + 1,
+                    rms_error: e,
+                    max_abs_error: [e; 2],
+                    max_abs_torque: [0.0; 2],
+                    diverged: diverged_at == Some(i + 1),
+                })
+                .collect(),
+            divergence: diverged_at.map(|k| Divergence {
+                k,
+                t: 0.5,
+                reason: "test".into(),
+            }),
+        }
+    }
+
+    /// best_k is the first smallest RMS error; the run is diverging once a later error exceeds
+    /// 10× the minimum (exactly 10× is not past it), and diverged when the simulation stopped.
+    #[test]
+    fn best_and_status_follow_their_definitions() {
+        let o = outcome(&[1.0, 0.5, 0.1, 0.1, 0.9], None);
+        assert_eq!(o.best(), Some((3, 0.1)));
+        assert_eq!(o.status(), Status::Completed);
+        assert_eq!(outcome(&[1.0, 0.1, 1.0], None).status(), Status::Completed);
+        assert_eq!(outcome(&[1.0, 0.1, 1.01], None).status(), Status::Diverging);
+        // An error that only falls is never diverging, however large it started.
+        assert_eq!(outcome(&[1e9, 1.0], None).status(), Status::Completed);
+        let d = outcome(&[1.0, 0.5, f64::MAX], Some(3));
+        assert_eq!(d.status(), Status::Diverged);
+        assert_eq!(
+            d.best(),
+            Some((2, 0.5)),
+            "the diverged iteration does not count"
+        );
+    }
+
     /// The documented definitions on a hand-made trace of N + 1 = 3 samples:
     /// rms = sqrt(Σ(e1² + e2²)/(2·3)), max|e_j|, max|τ_j|.
     #[test]
@@ -250,7 +389,8 @@ mod tests {
                 e: Vector2::new(e.0, e.1),
                 ed: Vector2::zeros(),
                 dhat: Vector2::zeros(),
-                q_desired: Vector2::zeros(),
+                q_desired: Vector2::new(e.0, e.1),
+                qd_desired: Vector2::zeros(),
             };
             tr.push(
                 i as f64 * 1e-3,

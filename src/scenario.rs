@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::Gains;
+use crate::control::{Gains, LawName, Learning};
 use crate::disturbance::{Disturbance, Sine};
 use crate::dynamics::ArmParams;
 use crate::trajectory::Trajectory;
@@ -142,28 +142,19 @@ impl Default for DisturbanceSpec {
     }
 }
 
-/// Which learning law updates d̂.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct LearningSpec {
-    /// `"paper"`: law (17).
-    pub law: LawName,
-}
-
-impl Default for LearningSpec {
-    fn default() -> Self {
-        LearningSpec {
-            law: LawName::Paper,
-        }
-    }
-}
-
-/// Names of the learning laws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LawName {
-    /// Law (17) as printed.
-    Paper,
+/// Gaussian measurement noise on what the controller reads (the plant is not affected).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// Standard deviation of the noise on each measured joint angle, rad.
+    #[serde(default)]
+    pub q_std: f64,
+    /// Standard deviation of the noise on each measured joint velocity, rad/s.
+    #[serde(default)]
+    pub qd_std: f64,
+    /// Seed of the random sequence (required: a noisy run must be reproducible).
+    #[serde(default)]
+    pub seed: Option<u64>,
 }
 
 /// Everything a run needs.
@@ -186,8 +177,10 @@ pub struct Scenario {
     pub iterations: usize,
     /// Control period and plant step, s.
     pub dt: f64,
-    /// The learning law.
-    pub learning: LearningSpec,
+    /// The learning law and its options.
+    pub learning: Learning,
+    /// Measurement noise; `None` = exact measurements.
+    pub noise: Option<NoiseSpec>,
 }
 
 impl Default for Scenario {
@@ -201,7 +194,8 @@ impl Default for Scenario {
             initial_offset: [0.0, 0.0],
             iterations: 20,
             dt: 0.001,
-            learning: LearningSpec::default(),
+            learning: Learning::default(),
+            noise: None,
         }
     }
 }
@@ -379,6 +373,74 @@ impl Scenario {
                     )?;
                 }
             }
+        }
+        self.validate_learning()?;
+        self.validate_noise()
+    }
+
+    fn validate_learning(&self) -> Result<(), InvalidValue> {
+        let l = &self.learning;
+        let steps = self.steps();
+        if l.lead_samples > steps {
+            return Err(InvalidValue {
+                key: "learning.lead_samples".into(),
+                value: l.lead_samples.to_string(),
+                expected: format!("a whole number of samples from 0 to N = {steps}"),
+            });
+        }
+        if let Some(f) = l.qfilter_hz {
+            let nyquist = 0.5 / self.dt;
+            check(
+                "learning.qfilter_hz",
+                f,
+                f.is_finite() && f > 0.0 && f < nyquist,
+                &format!("a cutoff in (0, {nyquist}) Hz (below the Nyquist frequency 1/(2 dt))"),
+            )?;
+        }
+        check(
+            "learning.forgetting",
+            l.forgetting,
+            l.forgetting.is_finite() && (0.0..1.0).contains(&l.forgetting),
+            "a factor in [0, 1)",
+        )?;
+        check(
+            "learning.gamma",
+            l.gamma,
+            l.gamma.is_finite() && l.gamma > 0.0 && l.gamma <= 1.0,
+            "a gain in (0, 1]",
+        )?;
+        if l.law != LawName::InverseModel && l.gamma != 1.0 {
+            return Err(InvalidValue {
+                key: "learning.gamma".into(),
+                value: l.gamma.to_string(),
+                expected: "only with \"law\": \"inverse_model\" (the other laws use gains.eta)"
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn validate_noise(&self) -> Result<(), InvalidValue> {
+        let Some(n) = &self.noise else {
+            return Ok(());
+        };
+        for (key, v, unit) in [
+            ("noise.q_std", n.q_std, "rad"),
+            ("noise.qd_std", n.qd_std, "rad/s"),
+        ] {
+            check(
+                key,
+                v,
+                v.is_finite() && v >= 0.0,
+                &format!("a finite standard deviation >= 0 {unit}"),
+            )?;
+        }
+        if n.seed.is_none() {
+            return Err(InvalidValue {
+                key: "noise.seed".into(),
+                value: "missing".into(),
+                expected: "a whole number >= 0: noisy runs must be reproducible".into(),
+            });
         }
         Ok(())
     }

@@ -206,3 +206,91 @@ fn paper_json_is_the_default_scenario() {
     );
     assert_eq!(s, Scenario::default());
 }
+
+/// The learning-law options and the noise: every bad value names its key and what is allowed.
+#[test]
+fn bad_learning_options_and_noise_name_the_key() {
+    let cases: [(&str, &[&str]); 14] = [
+        (
+            r#"{"learning": {"law": "fastest"}}"#,
+            &["learning.law", "unknown variant `fastest`"],
+        ),
+        (
+            r#"{"learning": {"lead_samples": -1}}"#,
+            &["learning.lead_samples"],
+        ),
+        (
+            r#"{"learning": {"lead_samples": 1.5}}"#,
+            &["learning.lead_samples"],
+        ),
+        (
+            r#"{"learning": {"lead_samples": 4001}}"#,
+            &["learning.lead_samples", "0 to N = 4000"],
+        ),
+        (
+            r#"{"learning": {"qfilter_hz": 0}}"#,
+            &["learning.qfilter_hz", "cutoff in (0, 500)"],
+        ),
+        (
+            r#"{"learning": {"qfilter_hz": -5}}"#,
+            &["learning.qfilter_hz"],
+        ),
+        (
+            r#"{"learning": {"qfilter_hz": 500}}"#,
+            &["learning.qfilter_hz", "Nyquist"],
+        ),
+        (
+            r#"{"learning": {"forgetting": 1}}"#,
+            &["learning.forgetting", "[0, 1)"],
+        ),
+        (
+            r#"{"learning": {"forgetting": -0.1}}"#,
+            &["learning.forgetting"],
+        ),
+        (
+            r#"{"learning": {"law": "inverse_model", "gamma": 0}}"#,
+            &["learning.gamma", "(0, 1]"],
+        ),
+        (
+            r#"{"learning": {"law": "inverse_model", "gamma": 1.5}}"#,
+            &["learning.gamma", "(0, 1]"],
+        ),
+        (
+            r#"{"learning": {"gamma": 0.5}}"#,
+            &["learning.gamma", "inverse_model"],
+        ),
+        (
+            r#"{"noise": {"q_std": 1e-5}}"#,
+            &["noise.seed", "reproducible"],
+        ),
+        (
+            r#"{"noise": {"q_std": -1, "seed": 1}}"#,
+            &["noise.q_std", ">= 0"],
+        ),
+    ];
+    for (json, needles) in cases {
+        assert_config_error(json, needles);
+    }
+}
+
+/// The same checks reach the command-line flags, under the flag's name.
+#[test]
+fn bad_learning_flags_name_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (&["--law", "magic"][..], "unknown law 'magic'"),
+        (&["--law", "inverse_model", "--gamma", "2"][..], "--gamma 2"),
+        (&["--forgetting", "1"][..], "--forgetting 1"),
+        (&["--lead-samples", "-1"][..], "--lead-samples"),
+        (&["--qfilter-hz", "nan"][..], "--qfilter-hz"),
+    ] {
+        let mut all = args.to_vec();
+        all.extend(["--out", "out"]);
+        let o = mj_ilc(dir.path(), &all);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"));
+        assert!(!dir.path().join("out").exists());
+    }
+}

@@ -52,6 +52,12 @@ impl FeedbackLaw {
         &self.model
     }
 
+    /// The model-free PD torque (1 kg·m²)(Kp e + Kv ė), N·m: the feedback of the Arimoto
+    /// baseline, with the gains of law (16) applied to a unit inertia.
+    pub fn pd_torque(&self, e: &Vector2<f64>, ed: &Vector2<f64>) -> Vector2<f64> {
+        e * self.gains.kp + ed * self.gains.kv
+    }
+
     /// τ of law (16), N·m.
     pub fn torque(
         &self,

@@ -1,13 +1,16 @@
-//! The controller: law (16) with the learned disturbance d̂ of law (17).
+//! The controller: law (16) with the learned disturbance d̂ of law (17), or one of the other
+//! learning laws and baselines of [`LawName`].
 //!
-//! It sees only the sample index (hence t), q and q̇, and its own memory; it computes everything
-//! else from its nominal model, which may differ from the plant.
+//! It sees only the sample index (hence t), the measured q and q̇, and its own memory; it computes
+//! everything else from its nominal model, which may differ from the plant.
 
 mod feedback;
 mod learning;
+mod qfilter;
 
 pub use feedback::{FeedbackLaw, Gains};
-pub use learning::PaperLaw;
+pub use learning::{LawConstants, LawName, Learner, Learning};
+pub use qfilter::ZeroPhaseLowPass;
 
 use nalgebra::Vector2;
 
@@ -18,63 +21,100 @@ use crate::trajectory::Trajectory;
 pub struct Command {
     /// Torque to apply, N·m.
     pub tau: Vector2<f64>,
-    /// Position error e = q_d − q, rad.
+    /// Position error e = q_d − q of the measured q, rad.
     pub e: Vector2<f64>,
-    /// Velocity error ė = q̇_d − q̇, rad/s.
+    /// Velocity error ė = q̇_d − q̇ of the measured q̇, rad/s.
     pub ed: Vector2<f64>,
-    /// The learned disturbance d̂ used, N·m.
+    /// The feed-forward torque used (the learned d̂, or Ĝ(q) for the computed-torque baseline),
+    /// N·m.
     pub dhat: Vector2<f64>,
     /// Desired position q_d, rad.
     pub q_desired: Vector2<f64>,
+    /// Desired velocity q̇_d, rad/s.
+    pub qd_desired: Vector2<f64>,
 }
 
-/// The disturbance-observer-based ILC: feedback law (16) plus d̂ learned by law (17) across
+/// The iterative learning controller: a feedback law plus a feed-forward torque learned across
 /// iterations, stored per sample t_i = i·dt, i = 0..=N.
 #[derive(Debug, Clone)]
 pub struct DobIlc {
     feedback: FeedbackLaw,
-    learning: PaperLaw,
+    learner: Learner,
+    law: LawName,
     trajectory: Trajectory,
     dt: f64,
 }
 
 impl DobIlc {
-    /// A controller for `samples` = N + 1 samples spaced `dt` (s), starting with d̂ = 0.
-    pub fn new(feedback: FeedbackLaw, trajectory: Trajectory, dt: f64, samples: usize) -> Self {
+    /// A controller for `samples` = N + 1 samples spaced `dt` (s), running `learning`, starting
+    /// with d̂ = 0. `learning` must have been validated (see the scenario).
+    pub fn new(
+        feedback: FeedbackLaw,
+        learning: Learning,
+        trajectory: Trajectory,
+        dt: f64,
+        samples: usize,
+    ) -> Self {
         let g = feedback.gains();
+        let constants = LawConstants {
+            eta: g.eta,
+            sigma: g.sigma,
+            kv: g.kv,
+            kp: g.kp,
+            model: *feedback.model(),
+            dt,
+        };
+        let qdd_desired = (0..samples)
+            .map(|i| trajectory.at(i as f64 * dt).qdd)
+            .collect();
         DobIlc {
-            learning: PaperLaw::new(g.eta, g.sigma, samples),
+            learner: Learner::new(learning, constants, qdd_desired),
+            law: learning.law,
             feedback,
             trajectory,
             dt,
         }
     }
 
-    /// The command at sample `i` for measured `q` (rad) and `qd` (rad/s). Remembers z_k(t_i) for
+    /// The command at sample `i` for measured `q` (rad) and `qd` (rad/s). Records the sample for
     /// the next learning update.
     pub fn command(&mut self, i: usize, q: &Vector2<f64>, qd: &Vector2<f64>) -> Command {
         let reference = self.trajectory.at(i as f64 * self.dt);
-        let dhat = self.learning.estimate(i);
         let e = reference.q - q;
         let ed = reference.qd - qd;
-        let tau = self.feedback.torque(&reference.qdd, q, qd, &e, &ed, &dhat);
-        self.learning.record(i, &e, &ed);
+        let (tau, dhat) = match self.law {
+            LawName::ComputedTorque => {
+                let g = self.feedback.model().gravity(q);
+                (self.feedback.torque(&reference.qdd, q, qd, &e, &ed, &g), g)
+            }
+            LawName::Arimoto => {
+                let u = self.learner.estimate(i);
+                (self.feedback.pd_torque(&e, &ed) + u, u)
+            }
+            _ => {
+                let dhat = self.learner.estimate(i);
+                let tau = self.feedback.torque(&reference.qdd, q, qd, &e, &ed, &dhat);
+                (tau, dhat)
+            }
+        };
+        self.learner.record(i, q, qd, &e, &ed);
         Command {
             tau,
             e,
             ed,
             dhat,
             q_desired: reference.q,
+            qd_desired: reference.qd,
         }
     }
 
-    /// Applies law (17) at every sample recorded in this iteration: d̂_{k+1} = d̂_k + η z_k.
+    /// Applies the learning law to every sample recorded in this iteration.
     pub fn end_iteration(&mut self) {
-        self.learning.update();
+        self.learner.update();
     }
 
     /// The learned d̂ for the next iteration, per sample, N·m.
     pub fn estimate(&self) -> &[Vector2<f64>] {
-        self.learning.estimates()
+        self.learner.estimates()
     }
 }

@@ -36,8 +36,13 @@ pub struct Summary<'a> {
     pub model: String,
     /// Every parameter of the run.
     pub scenario: &'a Scenario,
-    /// `"completed"` or `"diverged"`.
+    /// `"completed"`, `"diverging"` (the RMS error grew past 10× its minimum) or `"diverged"`
+    /// (the simulation blew up and the run stopped).
     pub status: &'static str,
+    /// The iteration with the smallest RMS error (`null` if none completed).
+    pub best_k: Option<usize>,
+    /// Its RMS error, rad.
+    pub best_rms_error: Option<f64>,
     /// Where the run diverged, or `null`.
     pub divergence: Option<&'a Divergence>,
     /// MuJoCo warnings raised during the run that did not stop it, name → count.
@@ -57,11 +62,9 @@ impl<'a> Summary<'a> {
             mujoco_version: crate::mujoco::version_string(),
             model,
             scenario,
-            status: if outcome.divergence.is_some() {
-                "diverged"
-            } else {
-                "completed"
-            },
+            status: outcome.status().as_str(),
+            best_k: outcome.best().map(|b| b.0),
+            best_rms_error: outcome.best().map(|b| b.1),
             divergence: outcome.divergence.as_ref(),
             mujoco_warnings: study.mujoco_warnings.clone(),
             iterations: &outcome.iterations,

@@ -1,0 +1,121 @@
+//! The Q-filter: a zero-phase low-pass on the learned signal, applied between iterations.
+//!
+//! A second-order Butterworth section (bilinear transform with the cutoff pre-warped) is run
+//! forward over the iteration's samples and then backward, so its phase cancels and it adds no
+//! lag; the combined magnitude is the Butterworth one squared (−6 dB at the cutoff). Each pass
+//! starts in the steady state of its first sample, so a signal that is constant near an end
+//! passes unchanged instead of ringing in from zero.
+
+use nalgebra::Vector2;
+
+/// A zero-phase (forward-backward) second-order Butterworth low-pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZeroPhaseLowPass {
+    b0: f64,
+    b1: f64,
+    b2: f64,
+    a1: f64,
+    a2: f64,
+}
+
+impl ZeroPhaseLowPass {
+    /// A filter with cutoff `cutoff_hz` for samples spaced `dt` s; needs
+    /// 0 < `cutoff_hz` < 1/(2 dt) (checked by the scenario).
+    pub fn new(cutoff_hz: f64, dt: f64) -> Self {
+        let k = (std::f64::consts::PI * cutoff_hz * dt).tan();
+        let sqrt2 = std::f64::consts::SQRT_2;
+        let norm = 1.0 / (1.0 + sqrt2 * k + k * k);
+        let b0 = k * k * norm;
+        ZeroPhaseLowPass {
+            b0,
+            b1: 2.0 * b0,
+            b2: b0,
+            a1: 2.0 * (k * k - 1.0) * norm,
+            a2: (1.0 - sqrt2 * k + k * k) * norm,
+        }
+    }
+
+    /// Filters `signal` in place, forward then backward.
+    pub fn apply(&self, signal: &mut [Vector2<f64>]) {
+        self.pass(signal.iter_mut());
+        self.pass(signal.iter_mut().rev());
+    }
+
+    /// One causal pass (transposed direct form II), starting in the steady state of the first
+    /// sample: z1 = (1 − b0)x₀, z2 = (b2 − a2)x₀ make y = x₀ for a constant input.
+    fn pass<'a>(&self, samples: impl Iterator<Item = &'a mut Vector2<f64>>) {
+        let mut samples = samples.peekable();
+        let Some(first) = samples.peek().map(|x| **x) else {
+            return;
+        };
+        let mut z1 = first * (1.0 - self.b0);
+        let mut z2 = first * (self.b2 - self.a2);
+        for x in samples {
+            let input = *x;
+            let y = input * self.b0 + z1;
+            z1 = input * self.b1 - y * self.a1 + z2;
+            z2 = input * self.b2 - y * self.a2;
+            *x = y;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sine(f_hz: f64, dt: f64, n: usize) -> Vec<Vector2<f64>> {
+        (0..n)
+            .map(|i| {
+                let s = (2.0 * std::f64::consts::PI * f_hz * i as f64 * dt).sin();
+                Vector2::new(s, -s)
+            })
+            .collect()
+    }
+
+    fn peak(x: &[Vector2<f64>]) -> f64 {
+        x.iter().map(|v| v[0].abs()).fold(0.0, f64::max)
+    }
+
+    /// A constant passes exactly (the steady-state start): 1e-12, rounding over 4001 samples.
+    #[test]
+    fn constant_passes_unchanged() {
+        let f = ZeroPhaseLowPass::new(5.0, 1e-3);
+        let mut x = vec![Vector2::new(3.0, -2.0); 4001];
+        f.apply(&mut x);
+        assert!(x
+            .iter()
+            .all(|v| (v[0] - 3.0).abs() < 1e-12 && (v[1] + 2.0).abs() < 1e-12));
+    }
+
+    /// The combined gain is |H|² of the Butterworth: 1/(1 + (f/fc)⁴) with the bilinear warping,
+    /// 0.5 at the cutoff; far below it passes, far above it is removed. Measured in the middle of
+    /// a long record, away from the ends; 1e-3 covers the leftover end transient.
+    #[test]
+    fn gain_is_butterworth_squared_and_phase_is_zero() {
+        let (dt, fc) = (1e-3, 10.0);
+        let f = ZeroPhaseLowPass::new(fc, dt);
+        for freq in [1.0, 10.0, 100.0] {
+            let n = 20_001;
+            let mut x = sine(freq, dt, n);
+            let orig = x.clone();
+            f.apply(&mut x);
+            let mid = &x[5000..15000];
+            let gain = peak(mid);
+            let warped = |f: f64| (std::f64::consts::PI * f * dt).tan();
+            let ratio = warped(freq) / warped(fc);
+            let exact = 1.0 / (1.0 + ratio.powi(4));
+            assert!(
+                (gain - exact).abs() < 1e-3,
+                "{freq} Hz: gain {gain}, want {exact}"
+            );
+            if freq == fc {
+                assert!((exact - 0.5).abs() < 1e-15);
+            }
+            // Zero phase: the output is the input scaled, sample by sample.
+            for (y, x0) in mid.iter().zip(&orig[5000..15000]) {
+                assert!((y[0] - exact * x0[0]).abs() < 1e-3);
+            }
+        }
+    }
+}
