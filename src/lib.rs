@@ -4,10 +4,12 @@
 //!
 //! Layers, from the ground up: [`mujoco`] (the C library; all FFI lives there), [`dynamics`],
 //! [`trajectory`], [`disturbance`] (pure math), [`plant`] and [`control`], [`scenario`],
-//! [`experiment`] (the iteration loop), [`report`] (output).
+//! [`experiment`] (the iteration loop), [`study`] and [`compare`] (runs with their checks),
+//! [`analysis`] (theory checks), [`report`] (output).
 #![deny(missing_docs, rust_2018_idioms)]
 
 pub mod analysis;
+pub mod compare;
 pub mod control;
 pub mod disturbance;
 pub mod dynamics;

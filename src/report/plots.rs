@@ -311,6 +311,52 @@ fn torque_figure(label: &str, first: &Trace, last: &Trace, k: usize) -> Figure {
     }
 }
 
+/// Colours for figures with many curves, in order.
+const PALETTE: [RGBColor; 10] = [
+    REFERENCE,
+    FIRST,
+    SECOND,
+    THIRD,
+    FOURTH,
+    RGBColor(130, 60, 170),
+    RGBColor(0, 160, 170),
+    RGBColor(160, 100, 40),
+    RGBColor(230, 90, 170),
+    RGBColor(120, 120, 120),
+];
+
+/// RMS error against iteration for several runs on one log-scale panel (`compare`,
+/// `robustness`): `runs` are (legend, RMS error of k = 1, 2, ...).
+pub fn rms_comparison(name: &str, title: String, runs: &[(String, Vec<f64>)]) -> Figure {
+    let series = runs
+        .iter()
+        .enumerate()
+        .map(|(n, (label, rms))| Series {
+            label: label.clone(),
+            color: PALETTE[n % PALETTE.len()],
+            points: rms
+                .iter()
+                .enumerate()
+                .map(|(i, e)| ((i + 1) as f64, *e))
+                .collect(),
+            markers: rms.len() <= 30,
+            width: 2,
+        })
+        .collect();
+    Figure {
+        name: name.to_string(),
+        title,
+        x_label: "iteration k".into(),
+        panels: vec![Panel {
+            caption: String::new(),
+            y_label: "RMS error [rad] (log scale)".into(),
+            log_y: true,
+            legend: Legend::UpperRight,
+            series,
+        }],
+    }
+}
+
 /// Draws `figure` into `dir` as `<name>.png` and `<name>.svg`; returns the two paths.
 pub fn write_figure(dir: &Path, figure: &Figure) -> Result<[PathBuf; 2], OutputError> {
     register_font()?;

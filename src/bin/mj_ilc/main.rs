@@ -10,12 +10,17 @@ use clap::{Args, Parser, Subcommand};
 use rayon::prelude::*;
 use serde::Serialize;
 
+mod conditions;
+mod laws;
 mod progress;
 
 use progress::Progress;
 
+use mj_ilc::compare::CHECKPOINTS;
+use mj_ilc::control::LawName;
+use mj_ilc::experiment::{self, Status};
 use mj_ilc::plant::{load_arm_model, PlantVariant, BUILTIN_MODEL_NAME, PLANTS};
-use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
+use mj_ilc::report::{self, plots, OutputOptions, RunFiles, Summary};
 use mj_ilc::scenario::Scenario;
 use mj_ilc::study::{self, Study};
 
@@ -43,19 +48,32 @@ enum Command {
     /// from the controller's model), with the scenario's disturbance and without it, in parallel;
     /// prints a table and writes robustness.json.
     Robustness(RobustnessArgs),
+    /// Runs every learning law and baseline on one scenario (default 100 iterations): feedback
+    /// only, computed torque with the nominal G, law (17) as printed and with lead, Q-filter and
+    /// forgetting, the inverse-model law, Arimoto's PD-type ILC; prints RMS errors at
+    /// k = 1, 5, 10, 20, 100, 1000 and when each reaches 1e-4 and 1e-6 rad; writes compare.json
+    /// and compare.png/.svg.
+    Compare(laws::CompareArgs),
+    /// Finds by bisection the largest η for which law (17) stays bounded over the run (default
+    /// 1000 iterations), for each lead; writes eta_limit.json.
+    EtaLimit(laws::EtaLimitArgs),
+    /// Computes the constants of the paper's Theorem (β1, β2, C_m, g_m, l_g, l_m, l_d, V_m,
+    /// l_u, ψ) from the controller's model and the scenario, and checks its four conditions for
+    /// the scenario's gains, beside the constants the paper states.
+    Conditions(conditions::ConditionsArgs),
 }
 
 /// The scenario: a file, and flags that override it.
 #[derive(Debug, Args)]
-struct ScenarioArgs {
+pub struct ScenarioArgs {
     /// JSON scenario file (keys in the README; a summary.json written by mj_ilc is accepted and
     /// re-runs that result). Flags override its values. [default: the paper's scenario]
     #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
+    pub config: Option<PathBuf>,
 
     /// Number of iterations (trials) [default: 20]
     #[arg(long, value_name = "N", value_parser = positive_count)]
-    iterations: Option<usize>,
+    pub iterations: Option<usize>,
 
     /// Duration T of each iteration, s; a whole multiple of the 1 ms period [default: 4]
     #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
@@ -76,6 +94,37 @@ struct ScenarioArgs {
     /// Learning gain η of law (17), d̂ ← d̂ + η z, N·m·s/rad [default: 3]
     #[arg(long, value_name = "ETA", value_parser = positive_number)]
     eta: Option<f64>,
+
+    /// Learning law: paper, inverse_model, feedback_only, computed_torque, arimoto
+    /// [default: paper]
+    #[arg(long, value_name = "LAW", value_parser = law_name)]
+    law: Option<LawName>,
+
+    /// Update d̂(t_i) from the record at t_{i+LEAD}, samples [default: 0, law (17) as printed]
+    #[arg(long, value_name = "LEAD")]
+    lead_samples: Option<usize>,
+
+    /// Cutoff of the zero-phase Q-filter on the updated d̂, Hz [default: none]
+    #[arg(long, value_name = "HZ", value_parser = positive_number)]
+    qfilter_hz: Option<f64>,
+
+    /// Forgetting factor α in d̂ ← (1 − α) d̂ + Δ, in [0, 1) [default: 0]
+    #[arg(long, value_name = "ALPHA")]
+    forgetting: Option<f64>,
+
+    /// Gain γ of the inverse-model law, in (0, 1] [default: 1]
+    #[arg(long, value_name = "GAMMA")]
+    gamma: Option<f64>,
+}
+
+fn law_name(s: &str) -> Result<LawName, String> {
+    LawName::ALL
+        .into_iter()
+        .find(|l| l.as_str() == s)
+        .ok_or_else(|| {
+            let names: Vec<&str> = LawName::ALL.iter().map(|l| l.as_str()).collect();
+            format!("unknown law '{s}': expected one of {}", names.join(", "))
+        })
 }
 
 #[derive(Debug, Args)]
@@ -97,18 +146,39 @@ struct RunArgs {
     #[arg(long, value_name = "K", value_parser = positive_count)]
     trace_every: Option<usize>,
 
+    /// Print the table row of k = 1, every K-th iteration and the last [default: every
+    /// iteration up to 100 iterations; beyond, k = 1, 5, 10, 20, 100, 1000 and every tenth of
+    /// the run]
+    #[arg(long, value_name = "K", value_parser = positive_count)]
+    print_every: Option<usize>,
+
     #[command(flatten)]
     scenario: ScenarioArgs,
 }
 
 #[derive(Debug, Args)]
 struct RobustnessArgs {
-    /// Folder for robustness.json; created if missing
+    /// Folder for robustness.json and the robustness figures; created if missing
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
 
+    /// Which runs: with the scenario's disturbance, without it, or both
+    #[arg(long, value_enum, default_value = "both")]
+    disturbance: DisturbanceCases,
+
+    /// Skip the figures
+    #[arg(long)]
+    no_plots: bool,
+
     #[command(flatten)]
     scenario: ScenarioArgs,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum DisturbanceCases {
+    Both,
+    On,
+    Off,
 }
 
 fn positive_number(s: &str) -> Result<f64, String> {
@@ -131,19 +201,19 @@ fn positive_count(s: &str) -> Result<usize, String> {
 }
 
 /// A failure, with the exit code it maps to.
-struct Failure {
+pub struct Failure {
     code: u8,
     message: String,
 }
 
 impl Failure {
-    fn input(message: impl ToString) -> Self {
+    pub fn input(message: impl ToString) -> Self {
         Failure {
             code: 2,
             message: message.to_string(),
         }
     }
-    fn output(message: impl ToString) -> Self {
+    pub fn output(message: impl ToString) -> Self {
         Failure {
             code: 1,
             message: message.to_string(),
@@ -153,7 +223,7 @@ impl Failure {
 
 /// The scenario of the file (or the paper's), with the flags applied, validated. A bad value from
 /// a flag is reported under the flag's name, one from the file under the file and key path.
-fn build_scenario(args: &ScenarioArgs, model: Option<&Path>) -> Result<Scenario, Failure> {
+pub fn build_scenario(args: &ScenarioArgs, model: Option<&Path>) -> Result<Scenario, Failure> {
     let mut s = match &args.config {
         Some(path) => Scenario::from_json_file(path).map_err(Failure::input)?,
         None => Scenario::default(),
@@ -172,11 +242,23 @@ fn build_scenario(args: &ScenarioArgs, model: Option<&Path>) -> Result<Scenario,
     g.kp = args.kp.unwrap_or(g.kp);
     g.sigma = args.sigma.unwrap_or(g.sigma);
     g.eta = args.eta.unwrap_or(g.eta);
+    let l = &mut s.learning;
+    l.law = args.law.unwrap_or(l.law);
+    l.lead_samples = args.lead_samples.unwrap_or(l.lead_samples);
+    l.qfilter_hz = args.qfilter_hz.or(l.qfilter_hz);
+    l.forgetting = args.forgetting.unwrap_or(l.forgetting);
+    l.gamma = args.gamma.unwrap_or(l.gamma);
     s.validate().map_err(|e| {
         let flag = match e.key.as_str() {
             "trajectory.duration" if args.duration.is_some() => Some("--duration".to_string()),
             "iterations" if args.iterations.is_some() => Some("--iterations".to_string()),
             k if k.starts_with("gains.") => Some(format!("--{}", &k[6..])),
+            "learning.lead_samples" if args.lead_samples.is_some() => {
+                Some("--lead-samples".to_string())
+            }
+            "learning.qfilter_hz" if args.qfilter_hz.is_some() => Some("--qfilter-hz".to_string()),
+            "learning.forgetting" if args.forgetting.is_some() => Some("--forgetting".to_string()),
+            "learning.gamma" if args.gamma.is_some() => Some("--gamma".to_string()),
             _ => None,
         };
         match (flag, &args.config) {
@@ -243,8 +325,11 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     let mut files = RunFiles::new(&args.out, options);
     let progress = Progress::new(scenario.iterations, "iteration");
     println!("{}", report::table_header());
+    let n = scenario.iterations;
     let result = study::run(&scenario, &model, &mut |stats, trace| {
-        progress.println(&report::table_row(stats));
+        if prints_row(stats.k, n, args.print_every) || stats.diverged {
+            progress.println(&report::table_row(stats));
+        }
         progress.set(stats.k, format!("RMS {:.3e} rad", stats.rms_error));
         files.observe(stats, trace);
     })
@@ -254,11 +339,23 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     let written = files
         .finish(&summary, &label, scenario.nominal.params())
         .map_err(Failure::output)?;
-    if let Some(d) = &result.outcome.divergence {
-        println!(
-            "diverged in iteration {} at t = {:.3} s: {}",
+    let outcome = &result.outcome;
+    if let Some((k, e)) = outcome.best() {
+        println!("smallest RMS error {e:.5e} rad at k = {k}");
+    }
+    let failure = match (outcome.status(), &outcome.divergence) {
+        (_, Some(d)) => Some(format!(
+            "the simulation diverged in iteration {} at t = {:.3} s: {}",
             d.k, d.t, d.reason
-        );
+        )),
+        (Status::Diverging, None) => Some(format!(
+            "the learning is diverging: the RMS error grew past {}× its minimum",
+            experiment::DIVERGING_FACTOR
+        )),
+        _ => None,
+    };
+    if let Some(message) = &failure {
+        println!("{}", message.replacen("the ", "", 1));
     }
     println!(
         "wrote {} files to {}; open {}",
@@ -266,16 +363,19 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
         args.out.display(),
         args.out.join("index.html").display()
     );
-    if let Some(d) = &result.outcome.divergence {
-        return Err(Failure {
-            code: 3,
-            message: format!(
-                "the simulation diverged in iteration {} at t = {:.3} s: {}",
-                d.k, d.t, d.reason
-            ),
-        });
+    match failure {
+        Some(message) => Err(Failure { code: 3, message }),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// Whether iteration `k` of `n` gets a table row (see `--print-every`).
+fn prints_row(k: usize, n: usize, every: Option<usize>) -> bool {
+    match every {
+        Some(every) => k == 1 || k == n || k.is_multiple_of(every),
+        None if n <= 100 => true,
+        None => k == n || CHECKPOINTS.contains(&k) || k.is_multiple_of(n.div_ceil(10)),
+    }
 }
 
 /// One line of the robustness report.
@@ -286,9 +386,12 @@ struct RobustnessRow {
     /// `"on"` (the scenario's d(t)) or `"off"`.
     disturbance: &'static str,
     status: &'static str,
-    rms_error_first: f64,
+    /// (k, RMS error at k) at the checkpoints k = 1, 5, 10, 20, 100, 1000 that were run, rad.
+    rms_at: Vec<(usize, f64)>,
     rms_error_last: f64,
     ratio: f64,
+    best_k: Option<usize>,
+    best_rms_error: Option<f64>,
     max_abs_error_last: [f64; 2],
     dhat_error_last: Option<f64>,
     rms_error: Vec<f64>,
@@ -300,34 +403,74 @@ fn robustness_row(
     study: &Study,
 ) -> RobustnessRow {
     let its = &study.outcome.iterations;
-    let (first, last) = (
-        its.first().map_or(f64::NAN, |s| s.rms_error),
-        its.last().map_or(f64::NAN, |s| s.rms_error),
-    );
+    let rms: Vec<f64> = its.iter().map(|s| s.rms_error).collect();
+    let first = rms.first().copied().unwrap_or(f64::NAN);
+    let last = rms.last().copied().unwrap_or(f64::NAN);
+    let best = study.outcome.best();
     RobustnessRow {
         plant: variant.name,
         description: variant.description,
         disturbance: if disturbance_on { "on" } else { "off" },
-        status: if study.outcome.divergence.is_some() {
-            "diverged"
-        } else {
-            "completed"
-        },
-        rms_error_first: first,
+        status: study.outcome.status().as_str(),
+        rms_at: CHECKPOINTS
+            .iter()
+            .filter(|&&k| k <= rms.len())
+            .map(|&k| (k, rms[k - 1]))
+            .collect(),
         rms_error_last: last,
         ratio: last / first,
+        best_k: best.map(|b| b.0),
+        best_rms_error: best.map(|b| b.1),
         max_abs_error_last: its.last().map_or([f64::NAN; 2], |s| s.max_abs_error),
         dhat_error_last: study.dhat_error.last().copied(),
-        rms_error: its.iter().map(|s| s.rms_error).collect(),
+        rms_error: rms,
+    }
+}
+
+fn print_robustness_table(rows: &[RobustnessRow]) {
+    let ks: Vec<usize> = rows
+        .first()
+        .map(|r| r.rms_at.iter().map(|p| p.0).collect())
+        .unwrap_or_default();
+    let mut header = format!("{:<16} {:>3}", "plant", "d");
+    for k in &ks {
+        header.push_str(&format!(" {:>10}", format!("k={k}")));
+    }
+    println!(
+        "{header} {:>10} {:>7} {:>17} {:>8}  status",
+        "last", "ratio", "best (k)", "d̂ error"
+    );
+    for r in rows {
+        let mut line = format!("{:<16} {:>3}", r.plant, r.disturbance);
+        for (_, v) in &r.rms_at {
+            line.push_str(&format!(" {v:>10.4e}"));
+        }
+        let best = match (r.best_rms_error, r.best_k) {
+            (Some(e), Some(k)) => format!("{e:.4e} ({k})"),
+            _ => "-".into(),
+        };
+        println!(
+            "{line} {:>10.4e} {:>7.4} {best:>17} {:>8}  {}",
+            r.rms_error_last,
+            r.ratio,
+            r.dhat_error_last
+                .map_or("-".to_string(), |v| format!("{v:.4}")),
+            r.status
+        );
     }
 }
 
 fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let base = build_scenario(&args.scenario, None)?;
     report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    let cases: &[bool] = match args.disturbance {
+        DisturbanceCases::Both => &[true, false],
+        DisturbanceCases::On => &[true],
+        DisturbanceCases::Off => &[false],
+    };
     let jobs: Vec<(&'static PlantVariant, bool)> = PLANTS
         .iter()
-        .flat_map(|p| [(p, true), (p, false)])
+        .flat_map(|p| cases.iter().map(move |&on| (p, on)))
         .collect();
     let progress = Progress::new(jobs.len(), "run");
     let rows: Result<Vec<RobustnessRow>, String> = jobs
@@ -346,24 +489,7 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
         .collect();
     progress.finish();
     let rows = rows.map_err(Failure::output)?;
-    println!(
-        "{:<16} {:>4}  {:>11}  {:>11}  {:>7}  {:>11}  {:>9}  status",
-        "plant", "d", "RMS k=1", "RMS last", "ratio", "max|e| last", "d̂ error"
-    );
-    for r in &rows {
-        println!(
-            "{:<16} {:>4}  {:>11.4e}  {:>11.4e}  {:>7.4}  {:>11.4e}  {:>9}  {}",
-            r.plant,
-            r.disturbance,
-            r.rms_error_first,
-            r.rms_error_last,
-            r.ratio,
-            r.max_abs_error_last[0].max(r.max_abs_error_last[1]),
-            r.dhat_error_last
-                .map_or("-".to_string(), |v| format!("{v:.4}")),
-            r.status
-        );
-    }
+    print_robustness_table(&rows);
     #[derive(Serialize)]
     struct Report<'a> {
         mujoco_version: String,
@@ -378,10 +504,28 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     };
     report::write_json(&path, &report).map_err(Failure::output)?;
     println!("wrote {}", path.display());
-    if rows.iter().any(|r| r.status == "diverged") {
+    if !args.no_plots {
+        for on in cases {
+            let runs: Vec<(String, Vec<f64>)> = rows
+                .iter()
+                .filter(|r| (r.disturbance == "on") == *on)
+                .map(|r| (r.plant.to_string(), r.rms_error.clone()))
+                .collect();
+            let tag = if *on { "d_on" } else { "d_off" };
+            let title = format!(
+                "RMS error on every plant, law {}, disturbance {}",
+                base.learning.law.as_str(),
+                if *on { "on" } else { "off" }
+            );
+            let figure = plots::rms_comparison(&format!("robustness_{tag}"), title, &runs);
+            let [png, _] = plots::write_figure(&args.out, &figure).map_err(Failure::output)?;
+            println!("wrote {} (and .svg)", png.display());
+        }
+    }
+    if rows.iter().any(|r| r.status != "completed") {
         return Err(Failure {
             code: 3,
-            message: "at least one plant diverged (see the table)".into(),
+            message: "at least one plant diverged or is diverging (see the table)".into(),
         });
     }
     Ok(())
@@ -392,6 +536,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         None => run(&cli.run),
         Some(Command::Robustness(args)) => robustness(args),
+        Some(Command::Compare(args)) => laws::compare(args),
+        Some(Command::EtaLimit(args)) => laws::eta_limit(args),
+        Some(Command::Conditions(args)) => conditions::conditions(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

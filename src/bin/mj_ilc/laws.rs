@@ -1,0 +1,335 @@
+//! `mj_ilc compare` (every learning law and baseline on one scenario) and `mj_ilc eta-limit`
+//! (the largest η for which law (17) stays bounded).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use mj_ilc::compare::{self, Row, Variant, CHECKPOINTS, THRESHOLDS};
+use mj_ilc::experiment::{self, Status};
+use mj_ilc::mujoco::Model;
+use mj_ilc::plant::{load_arm_model, MujocoPlant, PLANTS};
+use mj_ilc::report::{self, plots};
+use mj_ilc::scenario::Scenario;
+
+use crate::progress::Progress;
+use crate::{build_scenario, Failure, ScenarioArgs};
+
+/// Iterations `compare` and `eta-limit` run when neither `--iterations` nor the scenario file
+/// says otherwise.
+const DEFAULT_COMPARE_ITERATIONS: usize = 100;
+const DEFAULT_LIMIT_ITERATIONS: usize = 1000;
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Built-in plant to run on (a name from models/plants/, e.g. payload) [default: nominal]
+    #[arg(long, value_name = "NAME", conflicts_with = "model")]
+    plant: Option<String>,
+
+    /// Plant MJCF file instead of a built-in plant
+    #[arg(long, value_name = "PATH")]
+    model: Option<PathBuf>,
+
+    /// Folder for compare.json and compare.png/.svg; created if missing
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    out: PathBuf,
+
+    /// Skip the figure
+    #[arg(long)]
+    no_plots: bool,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct EtaLimitArgs {
+    /// Leads to search (comma-separated samples) [default: 0,1]
+    #[arg(long, value_name = "LEADS", value_delimiter = ',', default_values_t = [0usize, 1])]
+    leads: Vec<usize>,
+
+    /// Lower end of the η search; must stay bounded, N·m·s/rad
+    #[arg(long, value_name = "ETA", default_value_t = 1.0)]
+    low: f64,
+
+    /// Upper end of the η search; must not stay bounded, N·m·s/rad
+    #[arg(long, value_name = "ETA", default_value_t = 1000.0)]
+    high: f64,
+
+    /// Stop when high/low is below 1 + this
+    #[arg(long, value_name = "REL", default_value_t = 0.02)]
+    tolerance: f64,
+
+    /// Folder for eta_limit.json; created if missing
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    out: PathBuf,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+/// The scenario for a study of many runs: the file and flags, with the study's own default
+/// iteration count unless one was given.
+fn study_scenario(args: &ScenarioArgs, default_iterations: usize) -> Result<Scenario, Failure> {
+    let mut s = build_scenario(args, None)?;
+    let file_sets_iterations = args.config.as_ref().is_some_and(|p| {
+        std::fs::read_to_string(p)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .is_some_and(|v| {
+                v.get("iterations").is_some() || v.pointer("/scenario/iterations").is_some()
+            })
+    });
+    if args.iterations.is_none() && !file_sets_iterations {
+        s.iterations = default_iterations;
+    }
+    Ok(s)
+}
+
+fn plant_model(
+    plant: Option<&str>,
+    model: Option<&std::path::Path>,
+    dt: f64,
+) -> Result<(String, Model), Failure> {
+    if let Some(name) = plant {
+        let variant = mj_ilc::plant::PlantVariant::find(name).ok_or_else(|| {
+            let names: Vec<&str> = PLANTS.iter().map(|p| p.name).collect();
+            Failure::input(format!(
+                "--plant {name}: unknown plant; expected one of {}",
+                names.join(", ")
+            ))
+        })?;
+        return Ok((
+            variant.name.to_string(),
+            variant.load(dt).map_err(Failure::input)?,
+        ));
+    }
+    let model_arg = model;
+    let m = load_arm_model(model_arg, dt).map_err(Failure::input)?;
+    let name = model_arg.map_or_else(|| "nominal".to_string(), |p| p.display().to_string());
+    Ok((name, m))
+}
+
+fn fmt_rms(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.3e}"))
+}
+
+fn fmt_k(v: Option<usize>) -> String {
+    v.map_or("never".into(), |k| k.to_string())
+}
+
+pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
+    let mut base = study_scenario(&args.scenario, DEFAULT_COMPARE_ITERATIONS)?;
+    if args.model.is_some() {
+        base.plant.model = args.model.clone();
+    }
+    let (plant_name, model) = plant_model(args.plant.as_deref(), args.model.as_deref(), base.dt)?;
+    report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    let variants = compare::variants();
+    let progress = Progress::new(variants.len(), "law");
+    let rows: Result<Vec<Row>, String> = variants
+        .par_iter()
+        .map(|v: &Variant| {
+            let row = compare::run(&base, &model, v);
+            progress.inc();
+            row
+        })
+        .collect();
+    progress.finish();
+    let rows = rows.map_err(Failure::output)?;
+
+    let ks: Vec<usize> = CHECKPOINTS
+        .iter()
+        .copied()
+        .filter(|&k| k <= base.iterations)
+        .collect();
+    let mut header = format!("{:<17}", "law");
+    for k in &ks {
+        header.push_str(&format!(" {:>10}", format!("k={k}")));
+    }
+    for t in THRESHOLDS {
+        header.push_str(&format!(" {:>8}", format!("<{t:.0e}")));
+    }
+    header.push_str(&format!(" {:>16}  status", "best (k)"));
+    println!(
+        "RMS error [rad] on plant {plant_name}, {} iterations",
+        base.iterations
+    );
+    println!("{header}");
+    for r in &rows {
+        let mut line = format!("{:<17}", r.variant.name);
+        for k in &ks {
+            let v = r.rms_at.iter().find(|(kk, _)| kk == k).map(|p| p.1);
+            line.push_str(&format!(" {:>10}", fmt_rms(v)));
+        }
+        for (_, k) in &r.reaches {
+            line.push_str(&format!(" {:>8}", fmt_k(*k)));
+        }
+        let best = r.best.map_or("-".into(), |(k, e)| format!("{e:.3e} ({k})"));
+        line.push_str(&format!(" {best:>16}  {}", r.status.as_str()));
+        println!("{line}");
+    }
+
+    #[derive(Serialize)]
+    struct Report<'a> {
+        mujoco_version: String,
+        plant: &'a str,
+        scenario: &'a Scenario,
+        laws: &'a [Row],
+    }
+    let path = args.out.join("compare.json");
+    let report = Report {
+        mujoco_version: mj_ilc::mujoco::version_string(),
+        plant: &plant_name,
+        scenario: &base,
+        laws: &rows,
+    };
+    report::write_json(&path, &report).map_err(Failure::output)?;
+    println!("wrote {}", path.display());
+    if !args.no_plots {
+        let runs: Vec<(String, Vec<f64>)> = rows
+            .iter()
+            .map(|r| (r.variant.name.to_string(), r.rms_error.clone()))
+            .collect();
+        let title = format!("Learning laws compared (plant {plant_name})");
+        let figure = plots::rms_comparison("compare", title, &runs);
+        let [png, svg] = plots::write_figure(&args.out, &figure).map_err(Failure::output)?;
+        println!("wrote {} and {}", png.display(), svg.display());
+    }
+    Ok(())
+}
+
+/// One probe of the η search.
+#[derive(Debug, Clone, Serialize)]
+struct Probe {
+    eta: f64,
+    status: Status,
+    best_k: Option<usize>,
+    best_rms_error: Option<f64>,
+    last_rms_error: f64,
+}
+
+/// The result for one lead.
+#[derive(Debug, Clone, Serialize)]
+struct Limit {
+    lead_samples: usize,
+    /// Largest η found bounded.
+    bounded: f64,
+    /// Smallest η found not bounded.
+    unbounded: f64,
+    probes: Vec<Probe>,
+}
+
+fn probe(base: &Scenario, model: &Model, lead: usize, eta: f64) -> Result<Probe, String> {
+    let mut s = base.clone();
+    s.learning.lead_samples = lead;
+    s.gains.eta = eta;
+    let mut plant = MujocoPlant::new(model)?;
+    let outcome = experiment::run(&mut plant, &s, &mut |_, _| {});
+    let best = outcome.best();
+    Ok(Probe {
+        eta,
+        status: outcome.status(),
+        best_k: best.map(|b| b.0),
+        best_rms_error: best.map(|b| b.1),
+        last_rms_error: outcome.iterations.last().map_or(f64::NAN, |s| s.rms_error),
+    })
+}
+
+/// Bisection on log η between a bounded `low` and an unbounded `high`.
+fn search(
+    base: &Scenario,
+    model: &Model,
+    lead: usize,
+    args: &EtaLimitArgs,
+) -> Result<Limit, String> {
+    let mut probes = Vec::new();
+    let (mut lo, mut hi) = (args.low, args.high);
+    for (eta, want_bounded) in [(lo, true), (hi, false)] {
+        let p = probe(base, model, lead, eta)?;
+        let bounded = p.status == Status::Completed;
+        probes.push(p);
+        if bounded != want_bounded {
+            return Err(format!(
+                "lead {lead}: η = {eta} is {}; --low must stay bounded and --high must not",
+                if bounded { "bounded" } else { "not bounded" }
+            ));
+        }
+    }
+    while hi / lo > 1.0 + args.tolerance {
+        let mid = (lo * hi).sqrt();
+        let p = probe(base, model, lead, mid)?;
+        if p.status == Status::Completed {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        eprintln!("lead {lead}: η = {mid:.4} {}", p.status.as_str());
+        probes.push(p);
+    }
+    Ok(Limit {
+        lead_samples: lead,
+        bounded: lo,
+        unbounded: hi,
+        probes,
+    })
+}
+
+pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
+    let ok = |v: f64| v.is_finite() && v > 0.0;
+    if !(ok(args.low) && ok(args.high) && args.low < args.high) {
+        return Err(Failure::input(format!(
+            "--low {} --high {}: expected finite numbers with 0 < low < high",
+            args.low, args.high
+        )));
+    }
+    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
+        return Err(Failure::input(format!(
+            "--tolerance {}: expected a finite number > 0",
+            args.tolerance
+        )));
+    }
+    let base = study_scenario(&args.scenario, DEFAULT_LIMIT_ITERATIONS)?;
+    if let Some(&lead) = args.leads.iter().find(|&&l| l > base.steps()) {
+        return Err(Failure::input(format!(
+            "--leads {lead}: expected at most N = {} samples",
+            base.steps()
+        )));
+    }
+    let model = load_arm_model(base.plant.model.as_deref(), base.dt).map_err(Failure::input)?;
+    report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    let limits: Result<Vec<Limit>, String> = args
+        .leads
+        .par_iter()
+        .map(|&lead| search(&base, &model, lead, args))
+        .collect();
+    let limits = limits.map_err(Failure::input)?;
+    println!(
+        "largest η for which law (17) stays bounded over {} iterations (RMS error never above {}× its minimum):",
+        base.iterations,
+        experiment::DIVERGING_FACTOR
+    );
+    for l in &limits {
+        println!(
+            "  lead {}: bounded at η = {:.4}, not at η = {:.4}",
+            l.lead_samples, l.bounded, l.unbounded
+        );
+    }
+    #[derive(Serialize)]
+    struct Report<'a> {
+        mujoco_version: String,
+        scenario: &'a Scenario,
+        limits: &'a [Limit],
+    }
+    let path = args.out.join("eta_limit.json");
+    let report = Report {
+        mujoco_version: mj_ilc::mujoco::version_string(),
+        scenario: &base,
+        limits: &limits,
+    };
+    report::write_json(&path, &report).map_err(Failure::output)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}

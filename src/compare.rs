@@ -1,0 +1,154 @@
+//! Learning laws and baselines side by side on one scenario: the same plant, trajectory,
+//! disturbance and gains, only `learning` differs.
+
+use serde::Serialize;
+
+use crate::control::{LawName, Learning};
+use crate::experiment::{self, Status};
+use crate::mujoco::Model;
+use crate::plant::MujocoPlant;
+use crate::scenario::Scenario;
+
+/// The iterations whose RMS error the comparison reports.
+pub const CHECKPOINTS: [usize; 6] = [1, 5, 10, 20, 100, 1000];
+
+/// The RMS error thresholds whose first crossing the comparison reports, rad.
+pub const THRESHOLDS: [f64; 2] = [1e-4, 1e-6];
+
+/// One contender.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Variant {
+    /// Short name for tables.
+    pub name: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// The learning law and options it runs.
+    pub learning: Learning,
+}
+
+/// The Q-filter cutoff of the filtered variants, Hz: well above the content d̂ must learn (d(t)
+/// has 0.5 and 1 Hz, G and the trajectory are slower) and well below the 500 Hz Nyquist limit
+/// where sampled-data learning errors accumulate.
+pub const QFILTER_HZ: f64 = 20.0;
+
+/// Every contender: the two baselines without learning, law (17) as printed and with the
+/// sampled-data options, the inverse-model law, and Arimoto's PD-type ILC.
+pub fn variants() -> Vec<Variant> {
+    let paper = Learning::default();
+    let inverse = Learning {
+        law: LawName::InverseModel,
+        ..paper
+    };
+    vec![
+        Variant {
+            name: "feedback_only",
+            description: "law (16) with d̂ = 0, no learning",
+            learning: Learning {
+                law: LawName::FeedbackOnly,
+                ..paper
+            },
+        },
+        Variant {
+            name: "computed_torque",
+            description: "law (16) with the exact nominal G(q) added, no learning",
+            learning: Learning {
+                law: LawName::ComputedTorque,
+                ..paper
+            },
+        },
+        Variant {
+            name: "paper",
+            description: "law (17) as printed",
+            learning: paper,
+        },
+        Variant {
+            name: "paper_lead1",
+            description: "law (17), updated from z(t_i+1)",
+            learning: Learning {
+                lead_samples: 1,
+                ..paper
+            },
+        },
+        Variant {
+            name: "paper_lead1_q20",
+            description: "law (17), lead 1, 20 Hz zero-phase Q-filter",
+            learning: Learning {
+                lead_samples: 1,
+                qfilter_hz: Some(QFILTER_HZ),
+                ..paper
+            },
+        },
+        Variant {
+            name: "paper_forget",
+            description: "law (17), lead 1, forgetting 1e-3",
+            learning: Learning {
+                lead_samples: 1,
+                forgetting: 1e-3,
+                ..paper
+            },
+        },
+        Variant {
+            name: "inverse_model",
+            description: "inverse-model law, γ = 1",
+            learning: inverse,
+        },
+        Variant {
+            name: "inverse_g05_q20",
+            description: "inverse-model law, γ = 0.5, 20 Hz Q-filter",
+            learning: Learning {
+                gamma: 0.5,
+                qfilter_hz: Some(QFILTER_HZ),
+                ..inverse
+            },
+        },
+        Variant {
+            name: "arimoto",
+            description: "Arimoto PD-type ILC on a model-free PD loop",
+            learning: Learning {
+                law: LawName::Arimoto,
+                ..paper
+            },
+        },
+    ]
+}
+
+/// The figures of one contender.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    /// The contender.
+    pub variant: Variant,
+    /// How the run ended.
+    pub status: Status,
+    /// (k, RMS error at k) for every checkpoint ≤ the number of iterations run, rad.
+    pub rms_at: Vec<(usize, f64)>,
+    /// (threshold, first k whose RMS error is below it, or `None` = never).
+    pub reaches: Vec<(f64, Option<usize>)>,
+    /// The iteration with the smallest RMS error and that error, rad.
+    pub best: Option<(usize, f64)>,
+    /// RMS error of every iteration run, rad.
+    pub rms_error: Vec<f64>,
+}
+
+/// Runs `variant` on `base` (whose `learning` it replaces) against `model`.
+pub fn run(base: &Scenario, model: &Model, variant: &Variant) -> Result<Row, String> {
+    let mut scenario = base.clone();
+    scenario.learning = variant.learning;
+    let mut plant = MujocoPlant::new(model)?;
+    let outcome = experiment::run(&mut plant, &scenario, &mut |_, _| {});
+    let rms: Vec<f64> = outcome.iterations.iter().map(|s| s.rms_error).collect();
+    Ok(Row {
+        variant: variant.clone(),
+        status: outcome.status(),
+        rms_at: CHECKPOINTS
+            .iter()
+            .filter(|&&k| k <= rms.len())
+            .map(|&k| (k, rms[k - 1]))
+            .collect(),
+        reaches: THRESHOLDS
+            .iter()
+            .map(|&t| (t, rms.iter().position(|&e| e < t).map(|i| i + 1)))
+            .collect(),
+        best: outcome.best(),
+        rms_error: rms,
+    })
+}
