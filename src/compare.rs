@@ -125,6 +125,9 @@ pub struct Row {
     pub reaches: Vec<(f64, Option<usize>)>,
     /// The iteration with the smallest RMS error and that error, rad.
     pub best: Option<(usize, f64)>,
+    /// The largest growth of the RMS error over its smallest earlier value (see
+    /// [`RunOutcome::max_growth`](crate::experiment::RunOutcome::max_growth)).
+    pub max_growth: f64,
     /// RMS error of every iteration run, rad.
     pub rms_error: Vec<f64>,
 }
@@ -149,6 +152,7 @@ pub fn run(base: &Scenario, model: &Model, variant: &Variant) -> Result<Row, Str
             .map(|&t| (t, rms.iter().position(|&e| e < t).map(|i| i + 1)))
             .collect(),
         best: outcome.best(),
+        max_growth: outcome.max_growth(),
         rms_error: rms,
     })
 }

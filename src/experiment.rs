@@ -165,10 +165,12 @@ pub struct RunOutcome {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
-    /// Every iteration ran and the error stayed within [`DIVERGING_FACTOR`] of its minimum.
+    /// Every iteration ran and the error never exceeded [`DIVERGING_FACTOR`] times its smallest
+    /// earlier value.
     Completed,
-    /// Every iteration ran, but the RMS error grew past [`DIVERGING_FACTOR`] times its minimum
-    /// after reaching it (or became non-finite): the learning does not stay bounded.
+    /// Every iteration ran, but at some iteration the RMS error exceeded [`DIVERGING_FACTOR`]
+    /// times the smallest one before it (or became non-finite): the learning does not stay
+    /// bounded, even if it later recovers.
     Diverging,
     /// The simulation itself diverged and the run stopped.
     Diverged,
@@ -185,7 +187,8 @@ impl Status {
     }
 }
 
-/// A run is [`Status::Diverging`] once its RMS error exceeds this factor times its minimum.
+/// A run is [`Status::Diverging`] once its RMS error exceeds this factor times its smallest
+/// earlier value.
 pub const DIVERGING_FACTOR: f64 = 10.0;
 
 impl RunOutcome {
@@ -204,21 +207,31 @@ impl RunOutcome {
     /// How the run ended (see [`Status`]).
     pub fn status(&self) -> Status {
         if self.divergence.is_some() {
-            return Status::Diverged;
-        }
-        let Some((best_k, best)) = self.best() else {
-            return Status::Diverging;
-        };
-        let grew = self.iterations.iter().any(|s| {
-            !s.rms_error.is_finite()
-                || s.rms_error == f64::MAX
-                || (s.k > best_k && s.rms_error > DIVERGING_FACTOR * best)
-        });
-        if grew {
+            Status::Diverged
+        } else if self.max_growth() > DIVERGING_FACTOR {
             Status::Diverging
         } else {
             Status::Completed
         }
+    }
+
+    /// The largest growth of the RMS error over its smallest value so far,
+    /// max_k rms_k / min_{j<k} rms_j (1 if it never grows; infinite if an error is non-finite).
+    /// Transient growth counts even if the error later falls again: a learning law that lets
+    /// the error grow 30-fold on its way is not one to run on hardware.
+    pub fn max_growth(&self) -> f64 {
+        let mut low = f64::INFINITY;
+        let mut growth = 1.0f64;
+        for s in &self.iterations {
+            if !s.rms_error.is_finite() || s.rms_error == f64::MAX {
+                return f64::INFINITY;
+            }
+            if low.is_finite() && low > 0.0 {
+                growth = growth.max(s.rms_error / low);
+            }
+            low = low.min(s.rms_error);
+        }
+        growth
     }
 }
 
@@ -356,15 +369,21 @@ mod tests {
         }
     }
 
-    /// best_k is the first smallest RMS error; the run is diverging once a later error exceeds
-    /// 10× the minimum (exactly 10× is not past it), and diverged when the simulation stopped.
+    /// best_k is the first smallest RMS error; the run is diverging once an error exceeds 10× the
+    /// smallest before it (exactly 10× is not past it), even if it recovers later; diverged when
+    /// the simulation stopped.
     #[test]
     fn best_and_status_follow_their_definitions() {
         let o = outcome(&[1.0, 0.5, 0.1, 0.1, 0.9], None);
         assert_eq!(o.best(), Some((3, 0.1)));
         assert_eq!(o.status(), Status::Completed);
+        assert!((o.max_growth() - 9.0).abs() < 1e-12);
         assert_eq!(outcome(&[1.0, 0.1, 1.0], None).status(), Status::Completed);
         assert_eq!(outcome(&[1.0, 0.1, 1.01], None).status(), Status::Diverging);
+        // Transient growth counts although the last iteration is the best.
+        let transient = outcome(&[1.0, 0.1, 2.0, 0.01], None);
+        assert_eq!(transient.best(), Some((4, 0.01)));
+        assert_eq!(transient.status(), Status::Diverging);
         // An error that only falls is never diverging, however large it started.
         assert_eq!(outcome(&[1e9, 1.0], None).status(), Status::Completed);
         let d = outcome(&[1.0, 0.5, f64::MAX], Some(3));

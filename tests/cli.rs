@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{mj_ilc, stdout, summary};
+use common::{mj_ilc, stderr, stdout, summary};
 use mj_ilc::experiment;
 use mj_ilc::plant::{load_arm_model, MujocoPlant};
 use mj_ilc::scenario::Scenario;
@@ -149,8 +149,9 @@ fn robustness_report_covers_every_plant_twice() {
                 .unwrap_or_else(|| panic!("{} {d}", p.name));
             assert_eq!(row["status"], "completed");
             assert_eq!(row["rms_error"].as_array().unwrap().len(), 3);
-            let ratio =
-                row["rms_error_last"].as_f64().unwrap() / row["rms_error_first"].as_f64().unwrap();
+            let first = row["rms_at"][0][1].as_f64().unwrap();
+            assert_eq!(row["rms_at"][0][0], 1);
+            let ratio = row["rms_error_last"].as_f64().unwrap() / first;
             assert_eq!(row["ratio"].as_f64().unwrap(), ratio);
         }
         assert_eq!(
@@ -160,5 +161,117 @@ fn robustness_report_covers_every_plant_twice() {
             2,
             "{text}"
         );
+    }
+}
+
+/// `compare` runs every law on one scenario and writes the table as JSON and as a figure. With
+/// 5 iterations: the baselines stay at their first error, the inverse-model law is below 1e-6 rad
+/// by k = 5 (measured 1.9e-8), and the paper law is between the two.
+#[test]
+fn compare_runs_every_law_side_by_side() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &["compare", "--iterations", "5", "--out", "out"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = stdout(&o);
+    let v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/compare.json")).unwrap(),
+    )
+    .unwrap();
+    let laws = v["laws"].as_array().unwrap();
+    let names: Vec<&str> = laws
+        .iter()
+        .map(|l| l["variant"]["name"].as_str().unwrap())
+        .collect();
+    for name in [
+        "feedback_only",
+        "computed_torque",
+        "paper",
+        "paper_lead1",
+        "inverse_model",
+        "arimoto",
+    ] {
+        assert!(names.contains(&name), "{name} missing from {names:?}");
+        assert!(table.contains(name), "{name} missing from the table");
+    }
+    let rms_at = |name: &str, k: u64| {
+        let law = laws.iter().find(|l| l["variant"]["name"] == name).unwrap();
+        let at = law["rms_at"].as_array().unwrap();
+        at.iter().find(|p| p[0] == k).unwrap()[1].as_f64().unwrap()
+    };
+    assert_eq!(rms_at("feedback_only", 1), rms_at("feedback_only", 5));
+    assert!(rms_at("inverse_model", 5) < 1e-6);
+    assert!(rms_at("paper", 5) < rms_at("paper", 1) && rms_at("paper", 5) > 1e-4);
+    let reaches = &laws
+        .iter()
+        .find(|l| l["variant"]["name"] == "inverse_model")
+        .unwrap()["reaches"];
+    assert_eq!(reaches[0][1], 2, "inverse model below 1e-4 rad at k = 2");
+    let png = std::fs::read(dir.path().join("out/compare.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}
+
+/// `conditions --json` has both columns, each with its constants and four conditions whose
+/// verdict is lhs ≥ rhs; a bad option is named under its flag.
+#[test]
+fn conditions_reports_both_columns_as_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mj_ilc(dir.path(), &["conditions", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for column in ["paper", "computed"] {
+        let c = &v[column];
+        assert!(c["constants"]["beta1"].is_number(), "{column}");
+        let conds = c["conditions"].as_array().unwrap();
+        assert_eq!(conds.len(), 4);
+        for cond in conds {
+            let (l, r) = (cond["lhs"].as_f64().unwrap(), cond["rhs"].as_f64().unwrap());
+            assert_eq!(cond["holds"].as_bool().unwrap(), l >= r);
+        }
+    }
+    let o = mj_ilc(dir.path(), &["conditions", "--l-m-paper", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--l-m-paper -1"), "{}", stderr(&o));
+}
+
+/// `eta-limit` brackets the largest bounded η by bisection. Over 20 iterations (the long-horizon
+/// search of the README takes minutes) η = 1 is bounded and η = 2000 is not; the bracket must
+/// be consistent with its own probes.
+#[test]
+fn eta_limit_brackets_the_bound() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "eta-limit",
+        "--iterations",
+        "20",
+        "--leads",
+        "0",
+        "--low",
+        "1",
+        "--high",
+        "2000",
+        "--tolerance",
+        "0.5",
+        "--out",
+        "out",
+    ];
+    let o = mj_ilc(dir.path(), &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/eta_limit.json")).unwrap(),
+    )
+    .unwrap();
+    let limit = &v["limits"][0];
+    let (lo, hi) = (
+        limit["bounded"].as_f64().unwrap(),
+        limit["unbounded"].as_f64().unwrap(),
+    );
+    assert!(lo < hi && hi / lo <= 1.5 + 1e-12, "[{lo}, {hi}]");
+    for p in limit["probes"].as_array().unwrap() {
+        let eta = p["eta"].as_f64().unwrap();
+        let bounded = p["status"] == "completed";
+        assert_eq!(bounded, eta <= lo, "probe η = {eta}: {}", p["status"]);
     }
 }

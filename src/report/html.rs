@@ -102,6 +102,12 @@ fn status_section(h: &mut String, s: &Summary<'_>) {
             last.k, first.rms_error, last.rms_error
         );
     }
+    if let (Some(k), Some(e)) = (s.best_k, s.best_rms_error) {
+        let _ = writeln!(
+            h,
+            "<tr><th class=\"l\">smallest RMS error</th><td class=\"l\">{e:.5e} rad at k = {k}</td></tr>"
+        );
+    }
     if let Some(d) = s.divergence {
         let _ = writeln!(
             h,

@@ -43,6 +43,9 @@ pub struct Summary<'a> {
     pub best_k: Option<usize>,
     /// Its RMS error, rad.
     pub best_rms_error: Option<f64>,
+    /// The largest growth of the RMS error over its smallest earlier value (1 = never grew;
+    /// `"diverging"` beyond 10). `null` if infinite (a non-finite error).
+    pub max_growth: Option<f64>,
     /// Where the run diverged, or `null`.
     pub divergence: Option<&'a Divergence>,
     /// MuJoCo warnings raised during the run that did not stop it, name → count.
@@ -65,6 +68,7 @@ impl<'a> Summary<'a> {
             status: outcome.status().as_str(),
             best_k: outcome.best().map(|b| b.0),
             best_rms_error: outcome.best().map(|b| b.1),
+            max_growth: Some(outcome.max_growth()).filter(|g| g.is_finite()),
             divergence: outcome.divergence.as_ref(),
             mujoco_warnings: study.mujoco_warnings.clone(),
             iterations: &outcome.iterations,
@@ -96,6 +100,31 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), OutputErro
     })?;
     text.push('\n');
     write_text(path, &text)
+}
+
+/// Writes `dir/file` for a study of many runs: `{"mujoco_version", "scenario", ...}` followed by
+/// the members of `body` (which must serialize as an object); returns the path.
+pub fn write_study_json<T: Serialize>(
+    dir: &Path,
+    file: &str,
+    scenario: &Scenario,
+    body: &T,
+) -> Result<PathBuf, OutputError> {
+    #[derive(Serialize)]
+    struct Document<'a, T> {
+        mujoco_version: String,
+        scenario: &'a Scenario,
+        #[serde(flatten)]
+        body: &'a T,
+    }
+    let path = dir.join(file);
+    let document = Document {
+        mujoco_version: crate::mujoco::version_string(),
+        scenario,
+        body,
+    };
+    write_json(&path, &document)?;
+    Ok(path)
 }
 
 /// Writes `text` to `path` through a temporary file renamed into place.

@@ -108,20 +108,15 @@ pub struct RunData<'a> {
 pub fn figures(run: &RunData<'_>) -> Vec<Figure> {
     let mut out = Vec::with_capacity(11);
     let kn = run.last_k;
-    let cases: [(usize, &str, usize, &Trace, String); 4] = [
-        (0, "q1", 0, run.first, "k1".into()),
-        (1, "q1", 0, run.last, "kN".into()),
-        (2, "q2", 1, run.first, "k1".into()),
-        (3, "q2", 1, run.last, "kN".into()),
-    ];
-    for (n, name, j, trace, tag) in &cases {
-        let k = if *tag == "k1" { 1 } else { kn };
-        out.push(position_figure(run.label, n + 1, name, *j, trace, tag, k));
-    }
-    for (n, name, j, trace, tag) in &cases {
-        let k = if *tag == "k1" { 1 } else { kn };
-        let name = name.replace('q', "e");
-        out.push(error_figure(run.label, n + 5, &name, *j, trace, tag, k));
+    let shown = [(run.first, "k1", 1), (run.last, "kN", kn)];
+    let mut number = 1;
+    for plot in [JointPlot::Position, JointPlot::Error] {
+        for j in 0..2 {
+            for iteration in shown {
+                out.push(joint_figure(plot, run.label, number, j, iteration));
+                number += 1;
+            }
+        }
     }
     out.push(convergence_figure(run.label, run.iterations));
     out.push(dhat_figure(run.label, run.last, kn, &run.nominal));
@@ -168,64 +163,67 @@ fn wide(mut s: Series) -> Series {
     s
 }
 
-fn position_figure(
-    label: &str,
-    number: usize,
-    name: &str,
-    j: usize,
-    trace: &Trace,
-    tag: &str,
-    k: usize,
-) -> Figure {
-    let joint = j + 1;
-    Figure {
-        name: format!("fig{number}_{name}_{tag}"),
-        title: format!("Fig. {number}: joint {joint} position, k = {k} ({label})"),
-        x_label: "t [s]".into(),
-        panels: single(
-            format!("q{joint} [rad]"),
-            Legend::LowerRight,
-            vec![
-                wide(joint_series(
-                    format!("desired q_d{joint}"),
-                    REFERENCE,
-                    trace,
-                    &trace.q_desired,
-                    j,
-                    1.0,
-                )),
-                joint_series(format!("actual q{joint}"), FIRST, trace, &trace.q, j, 1.0),
-            ],
-        ),
-    }
+/// Which of the paper's per-joint figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum JointPlot {
+    /// Desired and actual position (Figs. 1–4).
+    Position,
+    /// Position error (Figs. 5–8).
+    Error,
 }
 
-fn error_figure(
+/// One of the paper's Figs. 1–8: `number`, joint `j` (from 0), of `trace` (iteration `k`,
+/// named `tag` in the file name).
+fn joint_figure(
+    plot: JointPlot,
     label: &str,
     number: usize,
-    name: &str,
     j: usize,
-    trace: &Trace,
-    tag: &str,
-    k: usize,
+    (trace, tag, k): (&Trace, &str, usize),
 ) -> Figure {
     let joint = j + 1;
+    let (name, what, panels) = match plot {
+        JointPlot::Position => (
+            format!("q{joint}"),
+            "position",
+            single(
+                format!("q{joint} [rad]"),
+                Legend::LowerRight,
+                vec![
+                    wide(joint_series(
+                        format!("desired q_d{joint}"),
+                        REFERENCE,
+                        trace,
+                        &trace.q_desired,
+                        j,
+                        1.0,
+                    )),
+                    joint_series(format!("actual q{joint}"), FIRST, trace, &trace.q, j, 1.0),
+                ],
+            ),
+        ),
+        JointPlot::Error => (
+            format!("e{joint}"),
+            "position error",
+            single(
+                format!("e{joint} = q_d{joint} − q{joint} [mrad]"),
+                Legend::UpperRight,
+                vec![joint_series(
+                    format!("e{joint}"),
+                    SECOND,
+                    trace,
+                    &trace.e,
+                    j,
+                    1e3,
+                )],
+            ),
+        ),
+    };
     Figure {
         name: format!("fig{number}_{name}_{tag}"),
-        title: format!("Fig. {number}: joint {joint} position error, k = {k} ({label})"),
+        title: format!("Fig. {number}: joint {joint} {what}, k = {k} ({label})"),
         x_label: "t [s]".into(),
-        panels: single(
-            format!("e{joint} = q_d{joint} − q{joint} [mrad]"),
-            Legend::UpperRight,
-            vec![joint_series(
-                format!("e{joint}"),
-                SECOND,
-                trace,
-                &trace.e,
-                j,
-                1e3,
-            )],
-        ),
+        panels,
     }
 }
 
@@ -369,11 +367,11 @@ pub fn write_figure(dir: &Path, figure: &Figure) -> Result<[PathBuf; 2], OutputE
     };
     {
         let root = BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area();
-        draw(root, figure).map_err(|e| fail(&png, e))?;
+        draw(root, figure, Joins::Separate).map_err(|e| fail(&png, e))?;
     }
     {
         let root = SVGBackend::new(&svg, (WIDTH, height)).into_drawing_area();
-        draw(root, figure).map_err(|e| fail(&svg, e))?;
+        draw(root, figure, Joins::Polyline).map_err(|e| fail(&svg, e))?;
     }
     Ok([png, svg])
 }
@@ -392,7 +390,22 @@ fn register_font() -> Result<(), OutputError> {
     }
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Result<(), String> {
+/// How a curve's segments are joined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Joins {
+    /// One polyline (SVG: the viewer joins the segments).
+    Polyline,
+    /// Every segment drawn on its own. The bitmap backend of plotters 0.3 mitres the joins of a
+    /// wide polyline, and at the sharp reversals of an oscillating curve the mitre runs out of
+    /// the plot (plotters issue #549); separate segments have no joins.
+    Separate,
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    figure: &Figure,
+    joins: Joins,
+) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let body = root.titled(&figure.title, (FAMILY, 24)).map_err(e)?;
@@ -412,10 +425,10 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Re
             let mut chart = builder
                 .build_cartesian_2d(x.0..x.1, (lo..hi).log_scale())
                 .map_err(e)?;
-            draw_panel(&mut chart, figure, panel, |p| p.1 > 0.0).map_err(e)?;
+            draw_panel(&mut chart, figure, panel, joins, |p| p.1 > 0.0).map_err(e)?;
         } else {
             let mut chart = builder.build_cartesian_2d(x.0..x.1, lo..hi).map_err(e)?;
-            draw_panel(&mut chart, figure, panel, |_| true).map_err(e)?;
+            draw_panel(&mut chart, figure, panel, joins, |_| true).map_err(e)?;
         }
     }
     root.present().map_err(e)
@@ -425,6 +438,7 @@ fn draw_panel<'a, DB: DrawingBackend + 'a, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
     figure: &Figure,
     panel: &Panel,
+    joins: Joins,
     keep: impl Fn(&(f64, f64)) -> bool,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
 where
@@ -455,8 +469,17 @@ where
             .iter()
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite() && keep(p));
-        chart
-            .draw_series(LineSeries::new(points.clone(), style))?
+        let drawn = match joins {
+            Joins::Polyline => chart.draw_series(LineSeries::new(points.clone(), style))?,
+            Joins::Separate => {
+                let kept: Vec<(f64, f64)> = points.clone().collect();
+                chart.draw_series(
+                    kept.windows(2)
+                        .map(|w| PathElement::new(vec![w[0], w[1]], style)),
+                )?
+            }
+        };
+        drawn
             .label(s.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 28, y)], style));
         if s.markers {

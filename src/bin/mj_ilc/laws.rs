@@ -173,20 +173,16 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
     }
 
     #[derive(Serialize)]
-    struct Report<'a> {
-        mujoco_version: String,
+    struct Body<'a> {
         plant: &'a str,
-        scenario: &'a Scenario,
         laws: &'a [Row],
     }
-    let path = args.out.join("compare.json");
-    let report = Report {
-        mujoco_version: mj_ilc::mujoco::version_string(),
+    let body = Body {
         plant: &plant_name,
-        scenario: &base,
         laws: &rows,
     };
-    report::write_json(&path, &report).map_err(Failure::output)?;
+    let path = report::write_study_json(&args.out, "compare.json", &base, &body)
+        .map_err(Failure::output)?;
     println!("wrote {}", path.display());
     if !args.no_plots {
         let runs: Vec<(String, Vec<f64>)> = rows
@@ -208,6 +204,7 @@ struct Probe {
     status: Status,
     best_k: Option<usize>,
     best_rms_error: Option<f64>,
+    max_growth: f64,
     last_rms_error: f64,
 }
 
@@ -234,6 +231,7 @@ fn probe(base: &Scenario, model: &Model, lead: usize, eta: f64) -> Result<Probe,
         status: outcome.status(),
         best_k: best.map(|b| b.0),
         best_rms_error: best.map(|b| b.1),
+        max_growth: outcome.max_growth(),
         last_rms_error: outcome.iterations.last().map_or(f64::NAN, |s| s.rms_error),
     })
 }
@@ -307,7 +305,7 @@ pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
         .collect();
     let limits = limits.map_err(Failure::input)?;
     println!(
-        "largest η for which law (17) stays bounded over {} iterations (RMS error never above {}× its minimum):",
+        "largest η for which law (17) stays bounded over {} iterations (RMS error never above {}× its smallest earlier value):",
         base.iterations,
         experiment::DIVERGING_FACTOR
     );
@@ -318,18 +316,16 @@ pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
         );
     }
     #[derive(Serialize)]
-    struct Report<'a> {
-        mujoco_version: String,
-        scenario: &'a Scenario,
+    struct Body<'a> {
         limits: &'a [Limit],
     }
-    let path = args.out.join("eta_limit.json");
-    let report = Report {
-        mujoco_version: mj_ilc::mujoco::version_string(),
-        scenario: &base,
-        limits: &limits,
-    };
-    report::write_json(&path, &report).map_err(Failure::output)?;
+    let path = report::write_study_json(
+        &args.out,
+        "eta_limit.json",
+        &base,
+        &Body { limits: &limits },
+    )
+    .map_err(Failure::output)?;
     println!("wrote {}", path.display());
     Ok(())
 }

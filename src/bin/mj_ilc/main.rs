@@ -47,19 +47,23 @@ enum Command {
     /// Runs the scenario on every plant of models/plants/ (the nominal arm and the arms that differ
     /// from the controller's model), with the scenario's disturbance and without it, in parallel;
     /// prints a table and writes robustness.json.
+    #[command(allow_negative_numbers = true)]
     Robustness(RobustnessArgs),
     /// Runs every learning law and baseline on one scenario (default 100 iterations): feedback
     /// only, computed torque with the nominal G, law (17) as printed and with lead, Q-filter and
     /// forgetting, the inverse-model law, Arimoto's PD-type ILC; prints RMS errors at
     /// k = 1, 5, 10, 20, 100, 1000 and when each reaches 1e-4 and 1e-6 rad; writes compare.json
     /// and compare.png/.svg.
+    #[command(allow_negative_numbers = true)]
     Compare(laws::CompareArgs),
     /// Finds by bisection the largest η for which law (17) stays bounded over the run (default
     /// 1000 iterations), for each lead; writes eta_limit.json.
+    #[command(allow_negative_numbers = true)]
     EtaLimit(laws::EtaLimitArgs),
     /// Computes the constants of the paper's Theorem (β1, β2, C_m, g_m, l_g, l_m, l_d, V_m,
     /// l_u, ψ) from the controller's model and the scenario, and checks its four conditions for
     /// the scenario's gains, beside the constants the paper states.
+    #[command(allow_negative_numbers = true)]
     Conditions(conditions::ConditionsArgs),
 }
 
@@ -349,7 +353,8 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
             d.k, d.t, d.reason
         )),
         (Status::Diverging, None) => Some(format!(
-            "the learning is diverging: the RMS error grew past {}× its minimum",
+            "the learning is diverging: the RMS error grew to {:.3}× its smallest earlier value (more than {}×)",
+            outcome.max_growth(),
             experiment::DIVERGING_FACTOR
         )),
         _ => None,
@@ -392,6 +397,7 @@ struct RobustnessRow {
     ratio: f64,
     best_k: Option<usize>,
     best_rms_error: Option<f64>,
+    max_growth: f64,
     max_abs_error_last: [f64; 2],
     dhat_error_last: Option<f64>,
     rms_error: Vec<f64>,
@@ -421,6 +427,7 @@ fn robustness_row(
         ratio: last / first,
         best_k: best.map(|b| b.0),
         best_rms_error: best.map(|b| b.1),
+        max_growth: study.outcome.max_growth(),
         max_abs_error_last: its.last().map_or([f64::NAN; 2], |s| s.max_abs_error),
         dhat_error_last: study.dhat_error.last().copied(),
         rms_error: rms,
@@ -428,10 +435,12 @@ fn robustness_row(
 }
 
 fn print_robustness_table(rows: &[RobustnessRow]) {
-    let ks: Vec<usize> = rows
-        .first()
-        .map(|r| r.rms_at.iter().map(|p| p.0).collect())
-        .unwrap_or_default();
+    let longest = rows.iter().map(|r| r.rms_error.len()).max().unwrap_or(0);
+    let ks: Vec<usize> = CHECKPOINTS
+        .iter()
+        .copied()
+        .filter(|&k| k <= longest)
+        .collect();
     let mut header = format!("{:<16} {:>3}", "plant", "d");
     for k in &ks {
         header.push_str(&format!(" {:>10}", format!("k={k}")));
@@ -442,8 +451,11 @@ fn print_robustness_table(rows: &[RobustnessRow]) {
     );
     for r in rows {
         let mut line = format!("{:<16} {:>3}", r.plant, r.disturbance);
-        for (_, v) in &r.rms_at {
-            line.push_str(&format!(" {v:>10.4e}"));
+        for k in &ks {
+            match r.rms_at.iter().find(|p| p.0 == *k) {
+                Some((_, v)) => line.push_str(&format!(" {v:>10.4e}")),
+                None => line.push_str(&format!(" {:>10}", "-")),
+            }
         }
         let best = match (r.best_rms_error, r.best_k) {
             (Some(e), Some(k)) => format!("{e:.4e} ({k})"),
@@ -491,18 +503,12 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let rows = rows.map_err(Failure::output)?;
     print_robustness_table(&rows);
     #[derive(Serialize)]
-    struct Report<'a> {
-        mujoco_version: String,
-        scenario: &'a Scenario,
+    struct Body<'a> {
         plants: &'a [RobustnessRow],
     }
-    let path = args.out.join("robustness.json");
-    let report = Report {
-        mujoco_version: mj_ilc::mujoco::version_string(),
-        scenario: &base,
-        plants: &rows,
-    };
-    report::write_json(&path, &report).map_err(Failure::output)?;
+    let path =
+        report::write_study_json(&args.out, "robustness.json", &base, &Body { plants: &rows })
+            .map_err(Failure::output)?;
     println!("wrote {}", path.display());
     if !args.no_plots {
         for on in cases {
