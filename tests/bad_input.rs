@@ -215,3 +215,29 @@ fn diverging_learning_gain_stops_the_run_at_that_iteration() {
     assert!(iters[..k - 1].iter().all(|i| i["diverged"] == false));
     assert_eq!(iters[k - 1]["diverged"], true);
 }
+
+/// Every command that writes checks its output folder before it starts: an unusable one is an
+/// input error (exit 2) naming the folder, and nothing runs.
+#[test]
+fn subcommands_check_the_output_folder_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "a_file", "x");
+    let out = format!("{file}/sub");
+    for cmd in [
+        &["robustness"][..],
+        &["compare"][..],
+        &["eta-limit"][..],
+        &["bench", "--repeat", "1"][..],
+    ] {
+        let mut args = cmd.to_vec();
+        args.extend(["--out", &out]);
+        let o = mj_ilc(dir.path(), &args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}: {err}");
+        assert!(
+            err.contains(&out) && err.contains("output folder"),
+            "{cmd:?}: {err}"
+        );
+        assert!(stdout(&o).is_empty(), "{cmd:?} printed: {}", stdout(&o));
+    }
+}

@@ -275,3 +275,28 @@ fn eta_limit_brackets_the_bound() {
         assert_eq!(bounded, eta <= lo, "probe η = {eta}: {}", p["status"]);
     }
 }
+
+/// `bench` measures and prints (it asserts nothing about speed): one line per measurement, each
+/// with its time.
+#[test]
+fn bench_prints_its_measurements() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &["bench", "--repeat", "1", "--iterations", "1", "--out", "b"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    for what in [
+        "MuJoCo plant",
+        "analytic RK4 plant",
+        "d̂ check",
+        "writing the run's files",
+    ] {
+        let line = text
+            .lines()
+            .find(|l| l.contains(what))
+            .unwrap_or_else(|| panic!("{what}: {text}"));
+        assert!(line.contains(" s "), "{line}");
+    }
+}

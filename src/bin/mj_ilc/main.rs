@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand};
 use rayon::prelude::*;
 use serde::Serialize;
 
+mod bench;
 mod conditions;
 mod laws;
 mod progress;
@@ -65,6 +66,10 @@ enum Command {
     /// the scenario's gains, beside the constants the paper states.
     #[command(allow_negative_numbers = true)]
     Conditions(conditions::ConditionsArgs),
+    /// Measures how fast the loop runs on the MuJoCo and the analytic plant, with the d̂ check,
+    /// and how long writing a run's files takes; prints the medians.
+    #[command(allow_negative_numbers = true)]
+    Bench(bench::BenchArgs),
 }
 
 /// The scenario: a file, and flags that override it.
@@ -545,6 +550,7 @@ fn main() -> ExitCode {
         Some(Command::Compare(args)) => laws::compare(args),
         Some(Command::EtaLimit(args)) => laws::eta_limit(args),
         Some(Command::Conditions(args)) => conditions::conditions(args),
+        Some(Command::Bench(args)) => bench::bench(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

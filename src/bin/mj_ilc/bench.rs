@@ -1,0 +1,127 @@
+//! `mj_ilc bench`: how fast the pieces run, measured and printed (never asserted in tests).
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+
+use mj_ilc::experiment::{self, IterationStats, Trace};
+use mj_ilc::plant::{load_arm_model, AnalyticPlant, MujocoPlant, Plant};
+use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
+use mj_ilc::scenario::Scenario;
+use mj_ilc::study;
+
+use crate::{build_scenario, Failure, ScenarioArgs};
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Repetitions of each measurement; the median is printed
+    #[arg(long, value_name = "R", default_value_t = 5)]
+    repeat: usize,
+
+    /// Folder the output-writing measurement writes into; created if missing
+    #[arg(long, value_name = "DIR", default_value = "results/bench")]
+    out: PathBuf,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+fn median(mut times: Vec<Duration>) -> Duration {
+    times.sort();
+    times[times.len() / 2]
+}
+
+fn time(repeat: usize, mut f: impl FnMut() -> Result<(), Failure>) -> Result<Duration, Failure> {
+    let mut times = Vec::with_capacity(repeat);
+    for _ in 0..repeat {
+        let start = Instant::now();
+        f()?;
+        times.push(start.elapsed());
+    }
+    Ok(median(times))
+}
+
+fn loop_on(plant: &mut dyn Plant, scenario: &Scenario) -> Result<(), Failure> {
+    let outcome = experiment::run(plant, scenario, &mut |_, _| {});
+    match outcome.divergence {
+        Some(d) => Err(Failure::input(format!(
+            "the benchmark scenario diverged in iteration {}",
+            d.k
+        ))),
+        None => Ok(()),
+    }
+}
+
+pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
+    if args.repeat == 0 {
+        return Err(Failure::input("--repeat 0: expected a whole number >= 1"));
+    }
+    let scenario = build_scenario(&args.scenario, None)?;
+    let model =
+        load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    let steps = (scenario.steps() * scenario.iterations) as f64;
+    let r = args.repeat;
+
+    let mujoco = time(r, || {
+        let mut plant = MujocoPlant::new(&model).map_err(Failure::input)?;
+        loop_on(&mut plant, &scenario)
+    })?;
+    let analytic = time(r, || {
+        let mut plant = AnalyticPlant::new(scenario.nominal.params(), scenario.dt);
+        loop_on(&mut plant, &scenario)
+    })?;
+    let checked = time(r, || {
+        study::run(&scenario, &model, &mut |_, _| {})
+            .map(|_| ())
+            .map_err(Failure::input)
+    })?;
+    let result = study::run(&scenario, &model, &mut |_, _| {}).map_err(Failure::input)?;
+    let mut first = Trace::default();
+    let mut last_stats: Option<IterationStats> = None;
+    {
+        let mut plant = MujocoPlant::new(&model).map_err(Failure::input)?;
+        let mut one = scenario.clone();
+        one.iterations = 1;
+        experiment::run(&mut plant, &one, &mut |s, t| {
+            first.copy_from(t);
+            last_stats = Some(s.clone());
+        });
+    }
+    let outputs = time(r, || {
+        let summary = Summary::new(&scenario, "bench".into(), &result);
+        let mut files = RunFiles::new(&args.out, OutputOptions::default());
+        if let Some(s) = &last_stats {
+            files.observe(s, &first);
+        }
+        files
+            .finish(&summary, "bench", scenario.nominal.params())
+            .map(|_| ())
+            .map_err(Failure::output)
+    })?;
+
+    println!(
+        "{} iterations × {} steps of {} s, median of {r}:",
+        scenario.iterations,
+        scenario.steps(),
+        scenario.dt
+    );
+    let row = |name: &str, d: Duration| {
+        println!(
+            "  {name:<44} {:>9.3} s  {:>8.1} ns/step  {:>6.1}× real time",
+            d.as_secs_f64(),
+            d.as_secs_f64() * 1e9 / steps,
+            steps * scenario.dt / d.as_secs_f64()
+        );
+    };
+    row("loop on the MuJoCo plant", mujoco);
+    row("loop on the analytic RK4 plant", analytic);
+    row("MuJoCo loop + d̂ check (mj_inverse per sample)", checked);
+    println!(
+        "  {:<44} {:>9.3} s  (summary.json, 2 traces, 11 figures × PNG+SVG, index.html)",
+        "writing the run's files",
+        outputs.as_secs_f64()
+    );
+    Ok(())
+}
