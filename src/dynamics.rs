@@ -87,6 +87,13 @@ impl ArmParams {
         Vector2::new(g1, g2)
     }
 
+    /// ∂G/∂q, entry (i, j) = ∂G_i/∂q_j, N·m/rad: the derivative of [`ArmParams::gravity`].
+    pub fn gravity_jacobian(&self, q: &Vector2<f64>) -> Matrix2<f64> {
+        let outer = self.m2 * self.com[1] * self.g * (q[0] + q[1]).sin();
+        let inner = (self.m1 * self.com[0] + self.m2 * self.l1) * self.g * q[0].sin();
+        Matrix2::new(-inner - outer, -outer, -outer, -outer)
+    }
+
     /// ∂M/∂q2 (M does not depend on q1), kg·m².
     pub fn mass_matrix_dq2(&self, q: &Vector2<f64>) -> Matrix2<f64> {
         let dh = -self.coupling() * q[1].sin();
@@ -141,6 +148,32 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
+
+    /// The closed-form ∂G/∂q agrees with central differences of the model's own G. h = 1e-6 rad
+    /// gives truncation ~h²·|G'''| ~ 1e-11 and rounding ~1e-16·|G|/h ~ 1e-9 N·m/rad; 1e-7 is
+    /// above both and far below an error in any term (~1–17 N·m/rad).
+    #[test]
+    fn gravity_jacobian_matches_differences() {
+        let p = ArmParams::PAPER.with_inertia([0.01, 0.02]);
+        let h = 1e-6;
+        for &(q1, q2) in &[(0.3, -1.2), (-2.0, 0.7), (1.9, 3.0), (0.0, 0.0)] {
+            let q = Vector2::new(q1, q2);
+            let jac = p.gravity_jacobian(&q);
+            for j in 0..2 {
+                let mut e = Vector2::zeros();
+                e[j] = h;
+                let fd = (p.gravity(&(q + e)) - p.gravity(&(q - e))) / (2.0 * h);
+                for i in 0..2 {
+                    assert!(
+                        (fd[i] - jac[(i, j)]).abs() < 1e-7,
+                        "∂G_{i}/∂q_{j} at {q:?}: {} vs {}",
+                        jac[(i, j)],
+                        fd[i]
+                    );
+                }
+            }
+        }
+    }
 
     fn angle() -> impl Strategy<Value = f64> {
         -10.0f64..10.0

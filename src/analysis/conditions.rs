@@ -427,21 +427,13 @@ fn c_m(model: &ArmParams, grid: usize) -> f64 {
     DOF * DOF * sup
 }
 
-/// ∂G/∂q, entry (i, j) = ∂G_i/∂q_j, N·m/rad: the closed form of [`ArmParams::gravity`]'s
-/// derivative (checked against differences of it in the tests below).
-fn gravity_jacobian(model: &ArmParams, q: &Vector2<f64>) -> Matrix2<f64> {
-    let outer = model.m2 * model.com[1] * model.g * (q[0] + q[1]).sin();
-    let inner = (model.m1 * model.com[0] + model.m2 * model.l1) * model.g * q[0].sin();
-    Matrix2::new(-inner - outer, -outer, -outer, -outer)
-}
-
 /// g_m = n sup over i, j, q of |∂G_i/∂q_j|, N·m/rad; each entry swept on its own.
 fn g_m(model: &ArmParams, grid: usize) -> f64 {
     let mut sup: f64 = 0.0;
     for i in 0..2 {
         for j in 0..2 {
             sup = sup.max(sup_on_torus(
-                |q1, q2| gravity_jacobian(model, &Vector2::new(q1, q2))[(i, j)].abs(),
+                |q1, q2| model.gravity_jacobian(&Vector2::new(q1, q2))[(i, j)].abs(),
                 grid,
             ));
         }
@@ -829,32 +821,6 @@ fn trim_zeros(s: &str) -> String {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
-
-    /// The closed-form ∂G/∂q agrees with central differences of the model's own G. h = 1e-6 rad
-    /// gives truncation ~h²·|G'''| ~ 1e-11 and rounding ~1e-16·|G|/h ~ 1e-9 N·m/rad; 1e-7 is
-    /// above both and far below an error in any term (~1–17 N·m/rad).
-    #[test]
-    fn gravity_jacobian_matches_differences() {
-        let p = ArmParams::PAPER.with_inertia([0.01, 0.02]);
-        let h = 1e-6;
-        for &(q1, q2) in &[(0.3, -1.2), (-2.0, 0.7), (1.9, 3.0), (0.0, 0.0)] {
-            let q = Vector2::new(q1, q2);
-            let jac = gravity_jacobian(&p, &q);
-            for j in 0..2 {
-                let mut e = Vector2::zeros();
-                e[j] = h;
-                let fd = (p.gravity(&(q + e)) - p.gravity(&(q - e))) / (2.0 * h);
-                for i in 0..2 {
-                    assert!(
-                        (fd[i] - jac[(i, j)]).abs() < 1e-7,
-                        "∂G_{i}/∂q_{j} at {q:?}: {} vs {}",
-                        jac[(i, j)],
-                        fd[i]
-                    );
-                }
-            }
-        }
-    }
 
     /// The closed-form eigenvalues agree with nalgebra's symmetric eigen-solver, to rounding.
     #[test]
