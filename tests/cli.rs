@@ -300,3 +300,22 @@ fn bench_prints_its_measurements() {
         assert!(line.contains(" s "), "{line}");
     }
 }
+
+/// A reader that stops early (`mj_ilc | head -1`) ends the run quietly, as it would any other
+/// command-line tool: no panic, no backtrace.
+#[test]
+fn closed_stdout_ends_the_run_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let cmd = format!(
+        "{} --iterations 200 --print-every 1 --no-plots --out out | head -1",
+        env!("CARGO_BIN_EXE_mj_ilc")
+    );
+    let o = std::process::Command::new("sh")
+        .args(["-c", &cmd])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(stdout(&o).lines().count(), 1);
+    let err = stderr(&o);
+    assert!(!err.contains("panicked") && !err.contains("Broken pipe"), "{err}");
+}

@@ -543,6 +543,9 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
 }
 
 fn main() -> ExitCode {
+    // `mj_ilc compare | head` must end quietly when head closes the pipe, as other command-line
+    // tools do, not panic in println!: restore the default SIGPIPE action Rust replaces.
+    sigpipe::reset();
     let cli = Cli::parse();
     let result = match &cli.command {
         None => run(&cli.run),
