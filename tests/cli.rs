@@ -317,5 +317,8 @@ fn closed_stdout_ends_the_run_quietly() {
         .unwrap();
     assert_eq!(stdout(&o).lines().count(), 1);
     let err = stderr(&o);
-    assert!(!err.contains("panicked") && !err.contains("Broken pipe"), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("Broken pipe"),
+        "{err}"
+    );
 }

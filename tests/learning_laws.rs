@@ -195,3 +195,35 @@ fn inverse_model_law_needs_a_smaller_gain_when_the_model_overstates_inertia() {
     let last = rms(&o)[99];
     assert!(last < 1e-6, "k = 100: {last:.3e}");
 }
+
+fn paper_lead1_with_eta(eta: f64) -> Scenario {
+    let mut s = scenario(
+        1000,
+        Learning {
+            lead_samples: 1,
+            ..Learning::default()
+        },
+    );
+    s.gains.eta = eta;
+    s
+}
+
+/// The bounded η of law (17) with lead 1 over 1000 iterations, found by `mj_ilc eta-limit`:
+/// 18.43 (bounded) to 18.77 (not). Checked here at a margin either side: η = 15 stays
+/// bounded, η = 25 is not (its error grows over 10× its earlier minimum, or the run blows up).
+#[test]
+fn lead_one_is_bounded_below_its_measured_eta_limit() {
+    assert_eq!(
+        run_on(&paper_lead1_with_eta(15.0), None).status(),
+        Status::Completed
+    );
+}
+
+/// See [`lead_one_is_bounded_below_its_measured_eta_limit`].
+#[test]
+fn lead_one_is_not_bounded_above_its_measured_eta_limit() {
+    assert_ne!(
+        run_on(&paper_lead1_with_eta(25.0), None).status(),
+        Status::Completed
+    );
+}
