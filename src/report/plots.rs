@@ -261,7 +261,22 @@ fn dhat_figure(label: &str, last: &Trace, k: usize, nominal: &ArmParams) -> Figu
         y_label: format!("torque, joint {} [N·m]", j + 1),
         log_y: false,
         legend: Legend::UpperRight,
+        // G + d is what d̂ must learn on the nominal plant: drawn wide and first, so a d̂ that
+        // has learned it shows on top of it instead of hiding under it.
         series: vec![
+            Series {
+                width: 6,
+                ..joint_series(
+                    "G(q) + d(t), the target".into(),
+                    FOURTH,
+                    last,
+                    &total,
+                    j,
+                    1.0,
+                )
+            },
+            joint_series("d(t)".into(), REFERENCE, last, &last.d, j, 1.0),
+            joint_series("G(q) (nominal model)".into(), THIRD, last, &gravity, j, 1.0),
             joint_series(
                 format!("learned d_hat (k = {k})"),
                 FIRST,
@@ -270,9 +285,6 @@ fn dhat_figure(label: &str, last: &Trace, k: usize, nominal: &ArmParams) -> Figu
                 j,
                 1.0,
             ),
-            joint_series("d(t)".into(), REFERENCE, last, &last.d, j, 1.0),
-            joint_series("G(q) (nominal model)".into(), THIRD, last, &gravity, j, 1.0),
-            joint_series("G(q) + d(t)".into(), FOURTH, last, &total, j, 1.0),
         ],
     };
     Figure {
