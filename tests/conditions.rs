@@ -515,56 +515,19 @@ fn json_shape() {
 /// A bad option is refused with its name, its value and the allowed range.
 #[test]
 fn bad_options_are_named() {
+    let with = |change: fn(&mut Options)| {
+        let mut o = Options::default();
+        change(&mut o);
+        o
+    };
     let cases: [(Options, &str); 7] = [
-        (
-            Options {
-                l_m_paper: f64::NAN,
-                ..Options::default()
-            },
-            "l_m_paper",
-        ),
-        (
-            Options {
-                l_m_paper: -1.0,
-                ..Options::default()
-            },
-            "l_m_paper",
-        ),
-        (
-            Options {
-                l_d_paper: f64::INFINITY,
-                ..Options::default()
-            },
-            "l_d_paper",
-        ),
-        (
-            Options {
-                l_u: -5.0,
-                ..Options::default()
-            },
-            "l_u",
-        ),
-        (
-            Options {
-                v_m: Some(f64::NAN),
-                ..Options::default()
-            },
-            "v_m",
-        ),
-        (
-            Options {
-                grid: 3,
-                ..Options::default()
-            },
-            "grid",
-        ),
-        (
-            Options {
-                grid: 1_000_000,
-                ..Options::default()
-            },
-            "grid",
-        ),
+        (with(|o| o.l_m_paper = f64::NAN), "l_m_paper"),
+        (with(|o| o.l_m_paper = -1.0), "l_m_paper"),
+        (with(|o| o.l_d_paper = f64::INFINITY), "l_d_paper"),
+        (with(|o| o.l_u = -5.0), "l_u"),
+        (with(|o| o.v_m = Some(f64::NAN)), "v_m"),
+        (with(|o| o.grid = 3), "grid"),
+        (with(|o| o.grid = 1_000_000), "grid"),
     ];
     for (options, name) in cases {
         match assess(&Scenario::default(), &options) {

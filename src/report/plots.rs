@@ -253,72 +253,78 @@ fn convergence_figure(label: &str, iterations: &[IterationStats]) -> Figure {
     }
 }
 
-fn dhat_figure(label: &str, last: &Trace, k: usize, nominal: &ArmParams) -> Figure {
-    let gravity: Vec<Vector2<f64>> = last.q.iter().map(|q| nominal.gravity(q)).collect();
-    let total: Vec<Vector2<f64>> = gravity.iter().zip(&last.d).map(|(g, d)| g + d).collect();
+/// A figure with one panel per joint, stacked: `series(j)` are joint j's curves (j from 0).
+fn per_joint_figure(
+    name: &str,
+    title: String,
+    y_label: impl Fn(usize) -> String,
+    series: impl Fn(usize) -> Vec<Series>,
+) -> Figure {
     let panel = |j: usize| Panel {
         caption: format!("joint {}", j + 1),
-        y_label: format!("torque, joint {} [N·m]", j + 1),
+        y_label: y_label(j),
         log_y: false,
         legend: Legend::UpperRight,
-        // G + d is what d̂ must learn on the nominal plant: drawn wide and first, so a d̂ that
-        // has learned it shows on top of it instead of hiding under it.
-        series: vec![
-            Series {
-                width: 6,
-                ..joint_series(
-                    "G(q) + d(t), the target".into(),
-                    FOURTH,
-                    last,
-                    &total,
-                    j,
-                    1.0,
-                )
-            },
-            joint_series("d(t)".into(), REFERENCE, last, &last.d, j, 1.0),
-            joint_series("G(q) (nominal model)".into(), THIRD, last, &gravity, j, 1.0),
-            joint_series(
-                format!("learned d_hat (k = {k})"),
-                FIRST,
-                last,
-                &last.dhat,
-                j,
-                1.0,
-            ),
-        ],
+        series: series(j),
     };
     Figure {
-        name: "dhat".into(),
-        title: format!("Learned d_hat against d(t) and G, k = {k} ({label})"),
+        name: name.into(),
+        title,
         x_label: "t [s]".into(),
         panels: vec![panel(0), panel(1)],
     }
 }
 
+fn dhat_figure(label: &str, last: &Trace, k: usize, nominal: &ArmParams) -> Figure {
+    let gravity: Vec<Vector2<f64>> = last.q.iter().map(|q| nominal.gravity(q)).collect();
+    let total: Vec<Vector2<f64>> = gravity.iter().zip(&last.d).map(|(g, d)| g + d).collect();
+    per_joint_figure(
+        "dhat",
+        format!("Learned d_hat against d(t) and G, k = {k} ({label})"),
+        |j| format!("torque, joint {} [N·m]", j + 1),
+        // G + d is what d̂ must learn on the nominal plant: drawn wide and first, so a d̂ that
+        // has learned it shows on top of it instead of hiding under it.
+        |j| {
+            let target = "G(q) + d(t), the target".to_string();
+            vec![
+                Series {
+                    width: 6,
+                    ..joint_series(target, FOURTH, last, &total, j, 1.0)
+                },
+                joint_series("d(t)".into(), REFERENCE, last, &last.d, j, 1.0),
+                joint_series("G(q) (nominal model)".into(), THIRD, last, &gravity, j, 1.0),
+                joint_series(
+                    format!("learned d_hat (k = {k})"),
+                    FIRST,
+                    last,
+                    &last.dhat,
+                    j,
+                    1.0,
+                ),
+            ]
+        },
+    )
+}
+
 fn torque_figure(label: &str, first: &Trace, last: &Trace, k: usize) -> Figure {
-    let panel = |j: usize| Panel {
-        caption: format!("joint {}", j + 1),
-        y_label: format!("τ{} [N·m]", j + 1),
-        log_y: false,
-        legend: Legend::UpperRight,
-        series: vec![
-            wide(joint_series(
-                "k = 1".into(),
-                FIRST,
-                first,
-                &first.tau,
-                j,
-                1.0,
-            )),
-            joint_series(format!("k = {k}"), SECOND, last, &last.tau, j, 1.0),
-        ],
-    };
-    Figure {
-        name: "torque".into(),
-        title: format!("Joint torque, k = 1 and k = {k} ({label})"),
-        x_label: "t [s]".into(),
-        panels: vec![panel(0), panel(1)],
-    }
+    per_joint_figure(
+        "torque",
+        format!("Joint torque, k = 1 and k = {k} ({label})"),
+        |j| format!("τ{} [N·m]", j + 1),
+        |j| {
+            vec![
+                wide(joint_series(
+                    "k = 1".into(),
+                    FIRST,
+                    first,
+                    &first.tau,
+                    j,
+                    1.0,
+                )),
+                joint_series(format!("k = {k}"), SECOND, last, &last.tau, j, 1.0),
+            ]
+        },
+    )
 }
 
 /// Colours for figures with many curves, in order.

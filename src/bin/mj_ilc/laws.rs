@@ -15,7 +15,7 @@ use mj_ilc::report::{self, plots};
 use mj_ilc::scenario::Scenario;
 
 use crate::progress::Progress;
-use crate::{build_scenario, Failure, ScenarioArgs};
+use crate::{build_scenario, Failure, OutputArgs, ScenarioArgs};
 
 /// Iterations `compare` and `eta-limit` run when neither `--iterations` nor the scenario file
 /// says otherwise.
@@ -32,13 +32,8 @@ pub struct CompareArgs {
     #[arg(long, value_name = "PATH")]
     model: Option<PathBuf>,
 
-    /// Folder for compare.json and compare.png/.svg; created if missing
-    #[arg(long, value_name = "DIR", default_value = "results")]
-    out: PathBuf,
-
-    /// Skip the figure
-    #[arg(long)]
-    no_plots: bool,
+    #[command(flatten)]
+    output: OutputArgs,
 
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -70,19 +65,12 @@ pub struct EtaLimitArgs {
     scenario: ScenarioArgs,
 }
 
-/// The scenario for a study of many runs: the file and flags, with the study's own default
-/// iteration count unless one was given.
+/// The scenario for a study of many runs: the file and flags; without either of them naming the
+/// iterations (`--iterations`, or a `--config` file, whose own default is 20), the study's own
+/// default count.
 fn study_scenario(args: &ScenarioArgs, default_iterations: usize) -> Result<Scenario, Failure> {
     let mut s = build_scenario(args, None)?;
-    let file_sets_iterations = args.config.as_ref().is_some_and(|p| {
-        std::fs::read_to_string(p)
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .is_some_and(|v| {
-                v.get("iterations").is_some() || v.pointer("/scenario/iterations").is_some()
-            })
-    });
-    if args.iterations.is_none() && !file_sets_iterations {
+    if args.iterations.is_none() && args.config.is_none() {
         s.iterations = default_iterations;
     }
     Ok(s)
@@ -126,7 +114,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
         base.plant.model = args.model.clone();
     }
     let (plant_name, model) = plant_model(args.plant.as_deref(), args.model.as_deref(), base.dt)?;
-    report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    report::prepare_output_dir(&args.output.out).map_err(Failure::input)?;
     let variants = compare::variants();
     let progress = Progress::new(variants.len(), "law");
     let rows: Result<Vec<Row>, String> = variants
@@ -181,17 +169,17 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
         plant: &plant_name,
         laws: &rows,
     };
-    let path = report::write_study_json(&args.out, "compare.json", &base, &body)
+    let path = report::write_study_json(&args.output.out, "compare.json", &base, &body)
         .map_err(Failure::output)?;
     println!("wrote {}", path.display());
-    if !args.no_plots {
+    if !args.output.no_plots {
         let runs: Vec<(String, Vec<f64>)> = rows
             .iter()
             .map(|r| (r.variant.name.to_string(), r.rms_error.clone()))
             .collect();
         let title = format!("Learning laws compared (plant {plant_name})");
         let figure = plots::rms_comparison("compare", title, &runs);
-        let [png, svg] = plots::write_figure(&args.out, &figure).map_err(Failure::output)?;
+        let [png, svg] = plots::write_figure(&args.output.out, &figure).map_err(Failure::output)?;
         println!("wrote {} and {}", png.display(), svg.display());
     }
     Ok(())

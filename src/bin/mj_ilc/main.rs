@@ -50,7 +50,8 @@ enum Command {
     /// prints a table and writes robustness.json.
     #[command(allow_negative_numbers = true)]
     Robustness(RobustnessArgs),
-    /// Runs every learning law and baseline on one scenario (default 100 iterations): feedback
+    /// Runs every learning law and baseline on one scenario (100 iterations unless --iterations or
+    /// --config sets them): feedback
     /// only, computed torque with the nominal G, law (17) as printed and with lead, Q-filter and
     /// forgetting, the inverse-model law, Arimoto's PD-type ILC; prints RMS errors at
     /// k = 1, 5, 10, 20, 100, 1000 and when each reaches 1e-4 and 1e-6 rad; writes compare.json
@@ -136,6 +137,19 @@ fn law_name(s: &str) -> Result<LawName, String> {
         })
 }
 
+/// Where a command writes, and whether it draws.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Output folder (the JSON, the figures, and for a run its traces and index.html); created
+    /// if missing, and checked to be writable before anything runs
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    pub out: PathBuf,
+
+    /// Skip the figures (PNG and SVG); everything else is still written
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
 #[derive(Debug, Args)]
 struct RunArgs {
     /// Plant MJCF file [default: the built-in arm of section 4, models/two_link.xml]. The
@@ -143,13 +157,8 @@ struct RunArgs {
     #[arg(long, value_name = "PATH")]
     model: Option<PathBuf>,
 
-    /// Folder for summary.json, the traces, the figures and index.html; created if missing
-    #[arg(long, value_name = "DIR", default_value = "results")]
-    out: PathBuf,
-
-    /// Skip the figures (PNG and SVG); summary.json, the traces and index.html are still written
-    #[arg(long)]
-    no_plots: bool,
+    #[command(flatten)]
+    output: OutputArgs,
 
     /// Also write trace_k<k>.csv for every k that is a multiple of K
     #[arg(long, value_name = "K", value_parser = positive_count)]
@@ -167,17 +176,12 @@ struct RunArgs {
 
 #[derive(Debug, Args)]
 struct RobustnessArgs {
-    /// Folder for robustness.json and the robustness figures; created if missing
-    #[arg(long, value_name = "DIR", default_value = "results")]
-    out: PathBuf,
-
     /// Which runs: with the scenario's disturbance, without it, or both
     #[arg(long, value_enum, default_value = "both")]
     disturbance: DisturbanceCases,
 
-    /// Skip the figures
-    #[arg(long)]
-    no_plots: bool,
+    #[command(flatten)]
+    output: OutputArgs,
 
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -316,7 +320,7 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     let mut scenario = build_scenario(&args.scenario, args.model.as_deref())?;
     let model =
         load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
-    report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    report::prepare_output_dir(&args.output.out).map_err(Failure::input)?;
     if let Some(w) = model.load_warning() {
         eprintln!("warning: MuJoCo, loading the model: {w}");
     }
@@ -328,10 +332,10 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     absolute_model_path(&mut scenario);
 
     let options = OutputOptions {
-        plots: !args.no_plots,
+        plots: !args.output.no_plots,
         trace_every: args.trace_every,
     };
-    let mut files = RunFiles::new(&args.out, options);
+    let mut files = RunFiles::new(&args.output.out, options);
     let progress = Progress::new(scenario.iterations, "iteration");
     println!("{}", report::table_header());
     let n = scenario.iterations;
@@ -370,8 +374,8 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     println!(
         "wrote {} files to {}; open {}",
         written.len(),
-        args.out.display(),
-        args.out.join("index.html").display()
+        args.output.out.display(),
+        args.output.out.join("index.html").display()
     );
     match failure {
         Some(message) => Err(Failure { code: 3, message }),
@@ -479,7 +483,7 @@ fn print_robustness_table(rows: &[RobustnessRow]) {
 
 fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let base = build_scenario(&args.scenario, None)?;
-    report::prepare_output_dir(&args.out).map_err(Failure::input)?;
+    report::prepare_output_dir(&args.output.out).map_err(Failure::input)?;
     let cases: &[bool] = match args.disturbance {
         DisturbanceCases::Both => &[true, false],
         DisturbanceCases::On => &[true],
@@ -511,11 +515,15 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     struct Body<'a> {
         plants: &'a [RobustnessRow],
     }
-    let path =
-        report::write_study_json(&args.out, "robustness.json", &base, &Body { plants: &rows })
-            .map_err(Failure::output)?;
+    let path = report::write_study_json(
+        &args.output.out,
+        "robustness.json",
+        &base,
+        &Body { plants: &rows },
+    )
+    .map_err(Failure::output)?;
     println!("wrote {}", path.display());
-    if !args.no_plots {
+    if !args.output.no_plots {
         for on in cases {
             let runs: Vec<(String, Vec<f64>)> = rows
                 .iter()
@@ -529,7 +537,8 @@ fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
                 if *on { "on" } else { "off" }
             );
             let figure = plots::rms_comparison(&format!("robustness_{tag}"), title, &runs);
-            let [png, _] = plots::write_figure(&args.out, &figure).map_err(Failure::output)?;
+            let [png, _] =
+                plots::write_figure(&args.output.out, &figure).map_err(Failure::output)?;
             println!("wrote {} (and .svg)", png.display());
         }
     }
