@@ -137,6 +137,11 @@ impl Learner {
         }
     }
 
+    /// The law this learner runs.
+    pub fn law(&self) -> LawName {
+        self.spec.law
+    }
+
     /// d̂_k(t_i), N·m.
     pub fn estimate(&self, i: usize) -> Vector2<f64> {
         self.dhat[i]

@@ -40,7 +40,6 @@ pub struct Command {
 pub struct DobIlc {
     feedback: FeedbackLaw,
     learner: Learner,
-    law: LawName,
     trajectory: Trajectory,
     dt: f64,
 }
@@ -69,7 +68,6 @@ impl DobIlc {
             .collect();
         DobIlc {
             learner: Learner::new(learning, constants, qdd_desired),
-            law: learning.law,
             feedback,
             trajectory,
             dt,
@@ -82,7 +80,7 @@ impl DobIlc {
         let reference = self.trajectory.at(i as f64 * self.dt);
         let e = reference.q - q;
         let ed = reference.qd - qd;
-        let (tau, dhat) = match self.law {
+        let (tau, dhat) = match self.learner.law() {
             LawName::ComputedTorque => {
                 let g = self.feedback.model().gravity(q);
                 (self.feedback.torque(&reference.qdd, q, qd, &e, &ed, &g), g)

@@ -39,7 +39,8 @@ pub struct RunFiles {
     first: Option<Trace>,
     last: Trace,
     last_k: usize,
-    written: Vec<PathBuf>,
+    /// File names of the `--trace-every` traces written so far.
+    extra_traces: Vec<String>,
     error: Option<OutputError>,
 }
 
@@ -52,7 +53,7 @@ impl RunFiles {
             first: None,
             last: Trace::default(),
             last_k: 0,
-            written: Vec::new(),
+            extra_traces: Vec::new(),
             error: None,
         }
     }
@@ -67,10 +68,11 @@ impl RunFiles {
         self.last.copy_from(trace);
         self.last_k = stats.k;
         if let Some(every) = self.options.trace_every {
-            if stats.k.is_multiple_of(every) && self.error.is_none() {
-                let path = self.dir.join(format!("trace_k{}.csv", stats.k));
-                match write_trace_csv(&path, trace) {
-                    Ok(()) => self.written.push(path),
+            // k = 1 is trace_k1.csv, which `finish` always writes.
+            if stats.k > 1 && stats.k.is_multiple_of(every) && self.error.is_none() {
+                let name = format!("trace_k{}.csv", stats.k);
+                match write_trace_csv(&self.dir.join(&name), trace) {
+                    Ok(()) => self.extra_traces.push(name),
                     Err(e) => self.error = Some(e),
                 }
             }
@@ -92,26 +94,17 @@ impl RunFiles {
         let summary_path = self.dir.join("summary.json");
         write_json(&summary_path, summary)?;
         let mut written = vec![summary_path];
-        written.append(&mut self.written);
-
-        let mut trace_names = Vec::new();
         let Some(first) = &self.first else {
             return Ok(written);
         };
-        for (name, trace) in [("trace_k1.csv", first), ("trace_kN.csv", &self.last)] {
+        let mut trace_names = vec!["trace_k1.csv".to_string(), "trace_kN.csv".to_string()];
+        for (name, trace) in trace_names.iter().zip([first, &self.last]) {
             let path = self.dir.join(name);
             write_trace_csv(&path, trace)?;
             written.push(path);
-            trace_names.push(name.to_string());
         }
-        trace_names.extend(
-            written
-                .iter()
-                .filter_map(|p| p.file_name()?.to_str())
-                .filter(|n| n.starts_with("trace_k") && !trace_names.iter().any(|t| t == n))
-                .map(str::to_string)
-                .collect::<Vec<_>>(),
-        );
+        written.extend(self.extra_traces.iter().map(|n| self.dir.join(n)));
+        trace_names.append(&mut self.extra_traces);
 
         let mut page_figures = Vec::new();
         if self.options.plots {
