@@ -320,21 +320,26 @@ fn v_m_is_sup_desired_velocity_or_as_given() {
     assert_eq!(report.v_m_source, VmSource::Given);
 }
 
+/// The paper's scenario with kv and σ changed, kp = σ·kv as the Theorem assumes, η = 3.
+fn with_gains(kv: f64, sigma: f64) -> Scenario {
+    Scenario {
+        gains: Gains {
+            kv,
+            kp: kv * sigma,
+            sigma,
+            eta: 3.0,
+        },
+        ..Scenario::default()
+    }
+}
+
 /// λmin(M(Kv − σI)) over configurations is (kv − σ) β1 for kv > σ and (kv − σ) β2 for kv < σ;
 /// checked against a dense nalgebra sweep of (kv − σ) M(q2) (20 000 points, which contain q2 = 0
 /// where both extremes lie: equal to rounding, 1e-12 relative).
 #[test]
 fn lambda_min_is_the_infimum_over_configurations() {
     for (kv, sigma) in [(150.0, 120.0), (100.0, 120.0)] {
-        let scenario = Scenario {
-            gains: Gains {
-                kv,
-                kp: kv * sigma,
-                sigma,
-                eta: 3.0,
-            },
-            ..Scenario::default()
-        };
+        let scenario = with_gains(kv, sigma);
         let a = computed(&scenario);
         let extreme = if kv > sigma {
             a.constants.beta1
@@ -462,15 +467,6 @@ fn verdicts_agree_with_the_two_sides() {
 /// computed constants for large enough gains.
 #[test]
 fn gains_flip_conditions() {
-    let with_gains = |kv: f64, sigma: f64| Scenario {
-        gains: Gains {
-            kv,
-            kp: kv * sigma,
-            sigma,
-            eta: 3.0,
-        },
-        ..Scenario::default()
-    };
     let opts = Options::default();
     let before = assess(&with_gains(150.0, 120.0), &opts).unwrap();
     let after = assess(&with_gains(200.0, 120.0), &opts).unwrap();
