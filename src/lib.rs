@@ -38,7 +38,7 @@
 //! | load and check a plant | [`plant::load_arm_model`], [`plant::MujocoPlant::new`], [`plant::AnalyticPlant::new`] |
 //! | build the controller's model | [`scenario::Scenario::nominal_model`], [`dynamics::RigidBodyModel::new`], [`dynamics::ChainDescription::from_json_file`] |
 //! | build the pieces and run | [`scenario::ValidScenario::controller`], [`scenario::ValidScenario::setup`], [`experiment::run`] (or [`scenario::ValidScenario::run_on`]) |
-//! | run with the d̂ check | [`study::run`] |
+//! | run with the d̂ check | [`study::run`], [`study::DhatCheck`] |
 //! | studies | [`studies::robustness::Robustness`], [`studies::compare::run_all`], [`studies::eta_limit::Search`], [`studies::bench::loop_speeds`], [`analysis::conditions::assess`] |
 //! | write what a person reads | [`report::RunFiles`], [`report::tables`], [`report::plots::write_figure`] |
 //!

@@ -1,7 +1,7 @@
 //! A run on the MuJoCo plant together with its physical checks, as the command line and the tests
-//! use it: the scenario's pieces built for the plant, the loop of [`crate::experiment`], plus, per
-//! iteration, how far the learned d̂ is from the torque the controller's model is missing
-//! ([`crate::analysis::MissingTorque`]).
+//! use it: the scenario's pieces built for the plant, the loop of [`crate::experiment`], plus, at
+//! the iterations a [`DhatCheck`] names, how far the learned d̂ is from the torque the controller's
+//! model is missing ([`crate::analysis::MissingTorque`]).
 
 use std::sync::Arc;
 
@@ -21,14 +21,54 @@ pub struct Study {
     /// Per-iteration figures and divergence.
     #[serde(flatten)]
     pub outcome: RunOutcome,
-    /// Per iteration, ‖d̂_k − d*_k‖ / ‖d*_k‖ (see [`MissingTorque`]).
-    pub dhat_error: Vec<f64>,
+    /// Per iteration run, ‖d̂_k − d*_k‖ / ‖d*_k‖ (see [`MissingTorque`]); `None` at an iteration
+    /// the [`DhatCheck`] skips and at a diverged one.
+    pub dhat_error: Vec<Option<f64>>,
     /// MuJoCo warnings of the last iteration that did not stop the run, as (name, count).
     pub mujoco_warnings: Vec<(&'static str, u32)>,
     /// The controller's torque limits [lower, upper] per joint, N·m; `None` = unlimited.
     pub torque_limits: Option<Vec<[f64; 2]>>,
     /// What the run noticed that is not an error (see [`RunWarning`]).
     pub warnings: Vec<RunWarning>,
+}
+
+/// At which iterations [`run`] checks d̂ against the torque the controller's model is missing
+/// ([`MissingTorque`]). The check calls `mj_inverse` at every sample of the iteration it checks,
+/// which costs about a fifth of that iteration's own simulation; it reads the recorded trace and
+/// changes nothing else of the run, and an iteration it checks gets the same value, to the bit,
+/// whatever the schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[non_exhaustive]
+pub enum DhatCheck {
+    /// Every iteration.
+    Every,
+    /// k = 1, the last iteration, and k = 10, 100, 1000, … up to a tenth of the run: in a run of
+    /// 20 iterations or more at most a tenth of them (the paper's 20: k = 1 and 20).
+    #[default]
+    Sparse,
+    /// None: `dhat_error` is all `None`.
+    Off,
+}
+
+impl DhatCheck {
+    /// Whether iteration `k` (from 1) of a run of `iterations` is checked.
+    pub fn checks(self, k: usize, iterations: usize) -> bool {
+        match self {
+            DhatCheck::Every => true,
+            DhatCheck::Sparse => {
+                k == 1 || k == iterations || (is_power_of_ten(k) && k <= iterations / 10)
+            }
+            DhatCheck::Off => false,
+        }
+    }
+}
+
+fn is_power_of_ten(mut k: usize) -> bool {
+    while k >= 10 && k.is_multiple_of(10) {
+        k /= 10;
+    }
+    k == 1
 }
 
 /// Law (16)'s torque demand at k = 1 beyond this factor times a joint's limit is reported: the
@@ -197,14 +237,16 @@ pub fn run_outcome(
     )?)
 }
 
-/// Runs `scenario` on `model` (which must pass [`crate::plant::check_arm_model`]); `on_iteration`
-/// sees each iteration's figures and trace as it completes.
+/// Runs `scenario` on `model` (which must pass [`crate::plant::check_arm_model`]), checking d̂ at
+/// the iterations `check` names; `on_iteration` sees each iteration's figures and trace as it
+/// completes.
 ///
 /// # Errors
 /// As [`pieces`].
 pub fn run(
     scenario: &ValidScenario,
     model: &Arc<Model>,
+    check: DhatCheck,
     on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
 ) -> Result<Study, RunError> {
     let (mut plant, mut controller, setup) = pieces(scenario, model)?;
@@ -212,15 +254,15 @@ pub fn run(
     let mut warnings = limit_warnings(&plant_model, controller.torque_limits());
     let mut checker = MissingTorque::new(plant_model, scenario.nominal_model(model)?);
     let mut scratch = JointSeries::with_capacity(plant.dof(), scenario.steps() + 1);
-    let mut dhat_error = Vec::new();
+    let mut dhat_error = Vec::with_capacity(scenario.iterations.min(100_000));
     let outcome = experiment::run(
         &mut plant,
         controller.as_mut(),
         &setup,
         &mut |stats, trace| {
-            if !stats.diverged {
-                dhat_error.push(checker.relative_error(trace, scenario.dt, &mut scratch));
-            }
+            let checked = !stats.diverged && check.checks(stats.k, scenario.iterations);
+            dhat_error
+                .push(checked.then(|| checker.relative_error(trace, scenario.dt, &mut scratch)));
             on_iteration(stats, trace);
         },
     )?;
@@ -235,4 +277,37 @@ pub fn run(
         torque_limits: limits.map(TorqueLimits::ranges),
         warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::DhatCheck;
+
+    fn checked(check: DhatCheck, iterations: usize) -> Vec<usize> {
+        (1..=iterations)
+            .filter(|&k| check.checks(k, iterations))
+            .collect()
+    }
+
+    #[test]
+    fn sparse_checks_the_first_the_last_and_powers_of_ten_up_to_a_tenth() {
+        assert_eq!(checked(DhatCheck::Sparse, 1), [1]);
+        assert_eq!(checked(DhatCheck::Sparse, 2), [1, 2]);
+        assert_eq!(checked(DhatCheck::Sparse, 20), [1, 20]);
+        assert_eq!(checked(DhatCheck::Sparse, 99), [1, 99]);
+        assert_eq!(checked(DhatCheck::Sparse, 100), [1, 10, 100]);
+        assert_eq!(checked(DhatCheck::Sparse, 1000), [1, 10, 100, 1000]);
+        assert_eq!(checked(DhatCheck::Sparse, 1999), [1, 10, 100, 1999]);
+        assert_eq!(checked(DhatCheck::Every, 3), [1, 2, 3]);
+        assert!(checked(DhatCheck::Off, 1000).is_empty());
+    }
+
+    /// The cost bound the README states: from 20 iterations on, at most a tenth are checked.
+    #[test]
+    fn sparse_checks_at_most_a_tenth_of_a_run_of_twenty_or_more() {
+        for n in (20..2000).chain([10_000, 123_456, 1_000_000]) {
+            let count = (1..=n).filter(|&k| DhatCheck::Sparse.checks(k, n)).count();
+            assert!(10 * count <= n, "{count} of {n} checked");
+        }
+    }
 }

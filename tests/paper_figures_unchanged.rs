@@ -11,7 +11,7 @@ use golden::Golden;
 use mj_ilc::plant::load_arm_model;
 use mj_ilc::scenario::Law;
 use mj_ilc::scenario::Scenario;
-use mj_ilc::study;
+use mj_ilc::study::{self, DhatCheck};
 
 fn assert_same_bits(what: &str, k: usize, got: f64, want: f64) {
     assert_eq!(
@@ -24,7 +24,7 @@ fn assert_same_bits(what: &str, k: usize, got: f64, want: f64) {
 fn check(scenario: &Scenario, golden: &Golden) {
     let scenario = &scenario.clone().validate().unwrap();
     let model = load_arm_model(scenario.plant.model.as_deref(), scenario.dt).unwrap();
-    let result = study::run(scenario, &model, &mut |_, _| {}).unwrap();
+    let result = study::run(scenario, &model, DhatCheck::Every, &mut |_, _| {}).unwrap();
     let its = &result.outcome.iterations;
     assert_eq!(its.len(), golden.rms_error.len());
     for (i, s) in its.iter().enumerate() {
@@ -47,6 +47,7 @@ fn check(scenario: &Scenario, golden: &Golden) {
     }
     assert_eq!(result.dhat_error.len(), golden.dhat_error.len());
     for (i, (&got, &want)) in result.dhat_error.iter().zip(golden.dhat_error).enumerate() {
+        let got = got.unwrap_or_else(|| panic!("dhat_error at k = {} not checked", i + 1));
         assert_same_bits("dhat_error", i + 1, got, want);
     }
 }

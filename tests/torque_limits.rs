@@ -13,7 +13,7 @@ use mj_ilc::experiment::{IterationStats, Status};
 use mj_ilc::mujoco::Model;
 use mj_ilc::plant::{load_arm_model, MujocoPlant, Plant};
 use mj_ilc::scenario::{AntiWindup, PerJoint, Scenario, ValidScenario};
-use mj_ilc::study;
+use mj_ilc::study::{self, DhatCheck};
 
 fn models(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -81,7 +81,7 @@ fn controller_saturates_and_counts_its_saturated_samples() {
     let s = paper_with_limit(138.0, 3, AntiWindup::None);
     let model = load_arm_model(None, s.dt).unwrap();
     let mut checked = 0;
-    let r = study::run(&s, &model, &mut |stats, trace| {
+    let r = study::run(&s, &model, DhatCheck::Sparse, &mut |stats, trace| {
         for j in 0..2 {
             let mut over = 0;
             for (tau, demand) in trace.tau.joint(j).zip(trace.demand.joint(j)) {
@@ -122,7 +122,9 @@ fn plain_law_winds_up_against_a_limit_and_clip_stops_it() {
     let model = load_arm_model(None, 1e-3).unwrap();
     let run = |aw| {
         let s = paper_with_limit(138.0, 100, aw);
-        study::run(&s, &model, &mut |_, _| {}).unwrap().outcome
+        study::run(&s, &model, DhatCheck::Sparse, &mut |_, _| {})
+            .unwrap()
+            .outcome
     };
     let plain = run(AntiWindup::None);
     let clip = run(AntiWindup::Clip);
@@ -159,7 +161,7 @@ fn freeze_does_not_push_into_the_limit() {
     let model = load_arm_model(None, s.dt).unwrap();
     let mut previous: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     let mut frozen = 0;
-    study::run(&s, &model, &mut |_, trace| {
+    study::run(&s, &model, DhatCheck::Sparse, &mut |_, trace| {
         let dhat: Vec<f64> = trace.dhat.joint(0).collect();
         let tau: Vec<f64> = trace.tau.joint(0).collect();
         let demand: Vec<f64> = trace.demand.joint(0).collect();
@@ -214,7 +216,7 @@ fn ignoring_model_limits_is_the_unlimited_arm() {
         .unwrap();
     let run = |s: &ValidScenario| {
         let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
-        study::run(s, &model, &mut |_, _| {}).unwrap()
+        study::run(s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap()
     };
     let (a, b) = (run(&limited), run(&free));
     assert_eq!(a.outcome, b.outcome);
@@ -250,7 +252,7 @@ fn real_arms_run_with_their_limits() {
             .with(|s| s.iterations = 3)
             .unwrap();
         let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
-        let r = study::run(&s, &model, &mut |_, _| {}).unwrap();
+        let r = study::run(&s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
         let want: Vec<[f64; 2]> = limits.iter().map(|&l| [-l, l]).collect();
         assert_eq!(r.torque_limits, Some(want), "{name}");
         for it in &r.outcome.iterations {

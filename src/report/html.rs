@@ -201,10 +201,19 @@ fn iteration_table(h: &mut String, s: &Summary<'_>) {
         let dhat = s
             .dhat_error
             .get(i)
+            .copied()
+            .flatten()
             .map_or("–".to_string(), |v| format!("{v:.4}"));
         let _ = writeln!(h, "<td>{dhat}</td></tr>");
     }
     h.push_str("</table>\n");
+    if s.dhat_error.iter().any(Option::is_none) {
+        h.push_str(
+            "<p>d̂ error: – where it was not checked (a diverged iteration, or one the run's \
+             <code>--dhat-check</code> skips; <code>--dhat-check every</code> checks them \
+             all).</p>\n",
+        );
+    }
     if step > 1 {
         let _ = writeln!(
             h,

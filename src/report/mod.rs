@@ -112,8 +112,8 @@ pub struct Summary<'a> {
     /// One entry per iteration.
     pub iterations: &'a [IterationStats],
     /// Per iteration, relative error of the learned d̂ against the torque the controller's model is
-    /// missing along the motion flown (see `analysis::MissingTorque`).
-    pub dhat_error: &'a [f64],
+    /// missing along the motion flown (see `analysis::MissingTorque`); `null` where not checked.
+    pub dhat_error: &'a [Option<f64>],
     /// The controller's torque limits [lower, upper] per joint, N·m; `null` = unlimited.
     pub torque_limits: Option<&'a [[f64; 2]]>,
     /// What the run noticed that is not an error, each with its `kind` and a `message`.

@@ -11,7 +11,7 @@ use crate::experiment::{self, RunError};
 use crate::mujoco::{Data, Model};
 use crate::plant::{AnalyticPlant, MujocoPlant, Plant};
 use crate::scenario::ValidScenario;
-use crate::study;
+use crate::study::{self, DhatCheck};
 
 /// Median wall times of whole runs of the scenario, s.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -116,7 +116,7 @@ pub fn loop_speeds(
         )
     })?;
     let checked = median_of(repeat, || {
-        study::run(scenario, model, &mut |_, _| {})?;
+        study::run(scenario, model, DhatCheck::Every, &mut |_, _| {})?;
         Ok(())
     })?;
     Ok(LoopBench {

@@ -12,7 +12,7 @@ use crate::mujoco::Model;
 use crate::plant::{load_arm_model, ModelError, PlantVariant, PLANTS};
 use crate::scenario::ValidScenario;
 use crate::studies::compare::CHECKPOINTS;
-use crate::study::{self, RunError, Study};
+use crate::study::{self, DhatCheck, RunError, Study};
 
 /// A plant of the study: built in (`models/plants/`), or an MJCF file.
 #[derive(Debug, Clone)]
@@ -108,7 +108,8 @@ pub struct RobustnessRow {
     pub max_growth: f64,
     /// max |e_j| of the last iteration, per joint, rad.
     pub max_abs_error_last: Option<Vec<f64>>,
-    /// The last `dhat_error`.
+    /// The last iteration's `dhat_error` (checked with [`DhatCheck::Sparse`], which always
+    /// checks the last iteration); `None` if that iteration diverged.
     pub dhat_error_last: Option<f64>,
     /// Samples of the last iteration at which the controller saturated a joint's torque, summed
     /// over the joints (0 without limits).
@@ -220,7 +221,8 @@ impl Robustness {
                         }
                     })
                     .map_err(|e| fail(e.into()))?;
-                let result = study::run(&scenario, model, &mut |_, _| {}).map_err(fail)?;
+                let result = study::run(&scenario, model, DhatCheck::Sparse, &mut |_, _| {})
+                    .map_err(fail)?;
                 on_run();
                 Ok(row(plant, on, &result))
             })
@@ -250,7 +252,7 @@ fn row(plant: &PlantCase, disturbance_on: bool, study: &Study) -> RobustnessRow 
         best_rms_error: best.map(|b| b.1),
         max_growth: study.outcome.max_growth(),
         max_abs_error_last: its.last().map(|s| s.max_abs_error.to_vec()),
-        dhat_error_last: study.dhat_error.last().copied(),
+        dhat_error_last: study.dhat_error.last().copied().flatten(),
         saturated_last: its.last().map_or(0, |s| s.saturated_samples.iter().sum()),
         rms_error: rms,
     }

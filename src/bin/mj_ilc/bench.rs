@@ -9,7 +9,7 @@ use mj_ilc::experiment::{IterationStats, Trace};
 use mj_ilc::plant::load_arm_model;
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
 use mj_ilc::studies::bench::{self, BenchError};
-use mj_ilc::study;
+use mj_ilc::study::{self, DhatCheck};
 
 use crate::{build_scenario, commit, result_set, Failure, ScenarioArgs};
 
@@ -49,7 +49,8 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     })?;
 
     // Writing a run's files: the summary of a whole run and the traces of its first iteration.
-    let result = study::run(&scenario, &model, &mut |_, _| {}).map_err(Failure::input)?;
+    let result = study::run(&scenario, &model, DhatCheck::default(), &mut |_, _| {})
+        .map_err(Failure::input)?;
     let mut first = Trace::default();
     let mut last_stats: Option<IterationStats> = None;
     let one = scenario

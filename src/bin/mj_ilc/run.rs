@@ -9,7 +9,7 @@ use mj_ilc::plant::{load_arm_model, BUILTIN_MODEL_NAME};
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
 use mj_ilc::scenario::{Scenario, ValidScenario};
 use mj_ilc::studies::compare::CHECKPOINTS;
-use mj_ilc::study;
+use mj_ilc::study::{self, DhatCheck};
 
 use crate::progress::Progress;
 use crate::scenario_args::positive_count;
@@ -34,6 +34,13 @@ pub struct RunArgs {
     /// the run]
     #[arg(long, value_name = "K", value_parser = positive_count)]
     print_every: Option<usize>,
+
+    /// At which iterations to check d̂ against the torque the controller's model is missing
+    /// (`mj_inverse` at every sample, about a fifth of an iteration's cost): `sparse` is k = 1,
+    /// the last and k = 10, 100, … up to a tenth of the run; the others are null in
+    /// summary.json's dhat_error
+    #[arg(long, value_name = "WHEN", value_enum, default_value_t = DhatCheck::default())]
+    dhat_check: DhatCheck,
 
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -101,7 +108,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let progress = Progress::new(scenario.iterations, "iteration");
     outln!("{}", report::table_header(model.nv(), limited));
     let n = scenario.iterations;
-    let result = study::run(&scenario, &model, &mut |stats, trace| {
+    let result = study::run(&scenario, &model, args.dhat_check, &mut |stats, trace| {
         if prints_row(stats.k, n, args.print_every) || stats.diverged {
             progress.println(&report::table_row(stats, limited));
         }
