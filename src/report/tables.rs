@@ -8,6 +8,7 @@ use crate::studies::bench::LoopBench;
 use crate::studies::compare::{Row, CHECKPOINTS, THRESHOLDS};
 use crate::studies::eta_limit::Limit;
 use crate::studies::robustness::RobustnessRow;
+use crate::study::DhatCheck;
 
 /// The robustness table: per plant and disturbance case, the RMS error at the checkpoints that
 /// were run, the last one, last/first, the best and its k, the last d̂ error, the saturated
@@ -115,9 +116,18 @@ pub fn eta_limit_text(base: &Scenario, limits: &[Limit]) -> String {
     out
 }
 
+/// `text` padded with spaces to `width` columns: a combining mark (the hat of d̂) takes none.
+fn padded(text: &str, width: usize) -> String {
+    let marks = text
+        .chars()
+        .filter(|c| ('\u{300}'..='\u{36f}').contains(c))
+        .count();
+    format!("{text:<0$}", width + marks)
+}
+
 /// The loop's speed: per measurement its median time, time per step and speed over real time;
 /// the time to write a run's files (`writing`: seconds and figure count), if measured; and the
-/// co-simulation's time per step over the bare `mj_step` loop's.
+/// co-simulation's and the main job's run's time per step over the bare `mj_step` loop's.
 pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
     let steps = b.total_steps();
     let mut out = format!(
@@ -130,12 +140,14 @@ pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
             b.bare_mj_step,
         ),
         ("loop on the MuJoCo plant", b.mujoco),
+        ("the main job's run (default d̂ check)", b.default_run),
+        ("MuJoCo loop + d̂ check at every iteration", b.checked),
         ("loop on the analytic RK4 plant", b.analytic),
-        ("MuJoCo loop + d̂ check (mj_inverse per sample)", b.checked),
     ] {
         let _ = writeln!(
             out,
-            "  {name:<44} {t:>9.3} s  {:>8.1} ns/step  {:>6.1}× real time",
+            "  {} {t:>9.3} s  {:>8.1} ns/step  {:>6.1}× real time",
+            padded(name, 45),
             t * 1e9 / steps,
             steps * b.dt / t
         );
@@ -143,8 +155,8 @@ pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
     if let Some((t, figures)) = writing {
         let _ = writeln!(
             out,
-            "  {:<44} {t:>9.3} s  (summary.json, 2 traces, {figures} figures × PNG+SVG, index.html)",
-            "writing the run's files"
+            "  {} {t:>9.3} s  (summary.json, 2 traces, {figures} figures × PNG+SVG, index.html)",
+            padded("writing the run's files", 45)
         );
     }
     let _ = writeln!(
@@ -153,6 +165,17 @@ pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
         b.ratio(),
         b.joints,
         (b.mujoco - b.bare_mj_step) * 1e9 / steps
+    );
+    let checked = (1..=b.iterations)
+        .filter(|&k| DhatCheck::default().checks(k, b.iterations))
+        .count();
+    let _ = writeln!(
+        out,
+        "  main job's run / bare mj_step: {:.3} (d̂ checked at {checked} of {} iterations; at \
+         every iteration {:.3})",
+        b.default_ratio(),
+        b.iterations,
+        b.checked_ratio()
     );
     out
 }

@@ -1,13 +1,14 @@
 //! How fast the loop runs: a bare `mj_step` loop on the plant model beside the co-simulation on
-//! it, the loop on the analytic plant, and the loop with the d̂ check; medians of repeated runs.
-//! Measured and reported, never asserted in tests.
+//! it, the run as the main job makes it (with its default d̂ check), the loop on the analytic
+//! plant, and the loop with the d̂ check at every iteration; medians of repeated runs. Measured
+//! and reported, never asserted in tests.
 
 use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::experiment::{self, RunError};
+use crate::experiment::{self, RunError, RunOutcome, Trace};
 use crate::mujoco::{Data, Model};
 use crate::plant::{AnalyticPlant, MujocoPlant, Plant};
 use crate::scenario::ValidScenario;
@@ -30,9 +31,12 @@ pub struct LoopBench {
     pub bare_mj_step: f64,
     /// The co-simulation on the MuJoCo plant.
     pub mujoco: f64,
+    /// The run as the main job makes it: [`study::run`] with the default [`DhatCheck`], keeping
+    /// the latest trace (writing the files not included).
+    pub default_run: f64,
     /// The loop on the analytic RK4 plant with the nominal model's physics.
     pub analytic: f64,
-    /// The MuJoCo loop with the d̂ check (`mj_inverse` per sample).
+    /// The MuJoCo loop with the d̂ check at every iteration (`mj_inverse` per sample).
     pub checked: f64,
 }
 
@@ -45,6 +49,16 @@ impl LoopBench {
     /// The co-simulation's time per step over the bare loop's.
     pub fn ratio(&self) -> f64 {
         self.mujoco / self.bare_mj_step
+    }
+
+    /// The default run's time per step over the bare loop's.
+    pub fn default_ratio(&self) -> f64 {
+        self.default_run / self.bare_mj_step
+    }
+
+    /// The run with the d̂ check at every iteration over the bare loop's.
+    pub fn checked_ratio(&self) -> f64 {
+        self.checked / self.bare_mj_step
     }
 }
 
@@ -73,8 +87,9 @@ pub enum BenchError {
 /// typos (each repetition is a whole run).
 pub const MAX_REPEAT: usize = 10_000;
 
-/// Measures `scenario` on `model`, `repeat` runs of each; the bare loop and the co-simulation
-/// alternate, so a change of the machine's load during the measurement falls on both alike.
+/// Measures `scenario` on `model`, `repeat` runs of each; the bare loop and the runs on the
+/// MuJoCo plant alternate, so a change of the machine's load during the measurement falls on all
+/// of them alike.
 ///
 /// # Errors
 /// `repeat` 0; the scenario does not fit the plant or diverges.
@@ -96,7 +111,8 @@ pub fn loop_speeds(
     if repeat == 0 || repeat > MAX_REPEAT {
         return Err(BenchError::BadRepeat { repeat });
     }
-    let (mut bare, mut mujoco) = (Vec::with_capacity(repeat), Vec::with_capacity(repeat));
+    let mut times: [Vec<f64>; 4] = Default::default();
+    let [bare, mujoco, default_run, checked] = &mut times;
     for _ in 0..repeat {
         bare.push(timed(|| {
             bare_mj_step_loop(model, scenario);
@@ -106,7 +122,20 @@ pub fn loop_speeds(
             let mut plant = MujocoPlant::new(Arc::clone(model)).map_err(RunError::from)?;
             loop_on(&mut plant, scenario, model)
         })?);
+        default_run.push(timed(|| {
+            // What the main job does besides: it keeps the latest trace for its files.
+            let mut last = Trace::default();
+            let study = study::run(scenario, model, DhatCheck::default(), &mut |_, trace| {
+                last.copy_from(trace);
+            })?;
+            std::hint::black_box(&last);
+            completed(study.outcome)
+        })?);
+        checked.push(timed(|| {
+            completed(study::run(scenario, model, DhatCheck::Every, &mut |_, _| {})?.outcome)
+        })?);
     }
+    let [bare, mujoco, default_run, checked] = times.map(median);
     let analytic = median_of(repeat, || {
         let physics = scenario.nominal_model(model).map_err(RunError::from)?;
         loop_on(
@@ -115,18 +144,15 @@ pub fn loop_speeds(
             model,
         )
     })?;
-    let checked = median_of(repeat, || {
-        study::run(scenario, model, DhatCheck::Every, &mut |_, _| {})?;
-        Ok(())
-    })?;
     Ok(LoopBench {
         iterations: scenario.iterations,
         steps: scenario.steps(),
         dt: scenario.dt,
         joints: model.nv(),
         repeat,
-        bare_mj_step: median(bare),
-        mujoco: median(mujoco),
+        bare_mj_step: bare,
+        mujoco,
+        default_run,
         analytic,
         checked,
     })
@@ -161,6 +187,11 @@ fn loop_on(
     let setup = scenario.setup(plant.dof()).map_err(RunError::from)?;
     let outcome =
         experiment::run(plant, &mut controller, &setup, &mut |_, _| {}).map_err(RunError::from)?;
+    completed(outcome)
+}
+
+/// A diverged run measures nothing.
+fn completed(outcome: RunOutcome) -> Result<(), BenchError> {
     match outcome.divergence {
         Some(d) => Err(BenchError::Diverged { k: d.k }),
         None => Ok(()),
