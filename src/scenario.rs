@@ -629,6 +629,20 @@ fn read_limited(path: &Path) -> std::io::Result<String> {
 }
 
 fn read_json_file(path: &Path) -> Result<ValidScenario, ScenarioError> {
+    let (value, prefix) = scenario_value(path)?;
+    from_value(value, path, prefix)
+}
+
+/// The scenario object of the JSON file at `path` (a scenario file, or the `"scenario"` member of
+/// a `summary.json`, returned with the key prefix `"scenario."` its messages need), its relative
+/// `plant.model` and `nominal.model` resolved against the file's folder.
+///
+/// # Errors
+/// The file cannot be read, is not JSON (located at its key path where possible), or is a summary
+/// with a key `mj_ilc` does not write.
+pub(crate) fn scenario_value(
+    path: &Path,
+) -> Result<(serde_json::Value, &'static str), ScenarioError> {
     let text = read_limited(path).map_err(|source| ScenarioError::Read {
         path: path.to_path_buf(),
         source,
@@ -655,7 +669,7 @@ fn read_json_file(path: &Path) -> Result<ValidScenario, ScenarioError> {
         }
     };
     let is_summary = value.get("mujoco_version").is_some() && value.get("scenario").is_some();
-    let (value, prefix) = if is_summary {
+    let (mut value, prefix) = if is_summary {
         // A summary is checked as strictly as a scenario: only the keys `mj_ilc` writes.
         if let Some(key) = value
             .as_object()
@@ -673,9 +687,45 @@ fn read_json_file(path: &Path) -> Result<ValidScenario, ScenarioError> {
     } else {
         (value, "")
     };
+    resolve_model_paths(&mut value, path.parent().unwrap_or(Path::new("")));
+    Ok((value, prefix))
+}
+
+/// Joins a relative `plant.model` or `nominal.model` of the scenario object `value` to `dir`
+/// (anything that is not a string path is left for the parse to report).
+pub(crate) fn resolve_model_paths(value: &mut serde_json::Value, dir: &Path) {
+    for section in ["plant", "nominal"] {
+        if let Some(serde_json::Value::String(model)) =
+            value.get_mut(section).and_then(|s| s.get_mut("model"))
+        {
+            let p = Path::new(model.as_str());
+            if p.is_relative() {
+                *model = dir.join(p).to_string_lossy().into_owned();
+            }
+        }
+    }
+}
+
+/// The scenario of the JSON object `value`, read from the file `path` (which errors name, with
+/// `prefix` before every key path): objects where the scenario has objects, no unknown key, every
+/// value of its type and in range. Model paths are taken as they are (see
+/// [`resolve_model_paths`]).
+///
+/// # Errors
+/// An array where an object belongs, an unknown key, a wrong type, or a value out of range.
+pub(crate) fn from_value(
+    value: serde_json::Value,
+    path: &Path,
+    prefix: &str,
+) -> Result<ValidScenario, ScenarioError> {
+    let parse_err = |key: String, message: String| ScenarioError::Parse {
+        path: path.to_path_buf(),
+        key,
+        message: excerpt(message),
+    };
     objects_only(&value, &shape(), prefix.trim_end_matches('.'))
         .map_err(|key| parse_err(key, "expected an object ({...}), found an array".into()))?;
-    let mut scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+    let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
         let key = e.path().to_string();
         let key = if key == "." {
             prefix.trim_end_matches('.').to_string()
@@ -687,21 +737,41 @@ fn read_json_file(path: &Path) -> Result<ValidScenario, ScenarioError> {
             e.into_inner().to_string(),
         )
     })?;
-    let base = path.parent().unwrap_or(Path::new(""));
-    for model in [&mut scenario.plant.model, &mut scenario.nominal.model]
-        .into_iter()
-        .flatten()
-    {
-        if model.is_relative() {
-            *model = base.join(&*model);
-        }
-    }
     scenario
         .validate()
         .map_err(|invalid| ScenarioError::Invalid {
             path: path.to_path_buf(),
             invalid,
         })
+}
+
+/// Whether `key` (a dotted path such as `gains.eta` or `noise.seed`) names a key of the scenario
+/// file, optional ones included.
+pub(crate) fn has_key(key: &str) -> bool {
+    let mut at = &full_shape();
+    for part in key.split('.') {
+        match at.get(part) {
+            Some(next) => at = next,
+            None => return false,
+        }
+    }
+    true
+}
+
+/// [`shape`] with every optional key present too.
+fn full_shape() -> serde_json::Value {
+    let mut s = Scenario {
+        initial_offset: Some(vec![0.0]),
+        ..Scenario::default()
+    };
+    s.plant.model = Some(PathBuf::new());
+    s.nominal.model = Some(PathBuf::new());
+    s.trajectory.start = Some(vec![0.0]);
+    s.trajectory.travel = Some(vec![0.0]);
+    s.limits.tau_max = Some(PerJoint::One(1.0));
+    s.learning.law = Law::InverseModel { gamma: 1.0 };
+    s.learning.qfilter_hz = Some(1.0);
+    shape_of(s)
 }
 
 /// The top-level keys of a `summary.json` (`report::Summary`, checked against a written one by a
@@ -725,14 +795,16 @@ pub const SUMMARY_KEYS: [&str; 13] = [
 /// The scenario's shape as JSON: every optional object filled in, so that every key that must
 /// hold an object is one.
 fn shape() -> serde_json::Value {
-    let mut s = Scenario {
-        noise: Some(NoiseSpec {
-            q_std: 0.0,
-            qd_std: 0.0,
-            seed: Some(0),
-        }),
-        ..Scenario::default()
-    };
+    shape_of(Scenario::default())
+}
+
+/// `s` as JSON with its noise and disturbance terms filled in (optional objects).
+fn shape_of(mut s: Scenario) -> serde_json::Value {
+    s.noise = Some(NoiseSpec {
+        q_std: 0.0,
+        qd_std: 0.0,
+        seed: Some(0),
+    });
     s.disturbance.sines = Some(vec![vec![Sine {
         amplitude: 0.0,
         frequency_hz: 0.0,

@@ -6,6 +6,7 @@ pub(crate) mod html;
 pub mod plots;
 pub mod result_set;
 mod run_files;
+pub mod sweep;
 pub mod tables;
 pub mod trace_csv;
 
@@ -222,24 +223,34 @@ pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
     write_via_temp(path, |tmp| std::fs::write(tmp, text))
 }
 
-/// Lets `write` fill a temporary file beside `path`, then renames it into place; on any failure
-/// the temporary file is removed, so no partial file is left behind.
+/// Lets `write` fill a temporary file beside `path` (a unique name, `.<name>.<random>.tmp`, so
+/// two processes writing the same file never write into one another's), then renames it into
+/// place; on any failure the temporary file is removed, so no partial file is left behind.
 fn write_via_temp(
     path: &Path,
     write: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> Result<(), OutputError> {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".tmp");
-    let tmp = path.with_file_name(name);
-    write(&tmp)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|source| {
-            let _ = std::fs::remove_file(&tmp);
-            OutputError::Write {
-                path: path.to_path_buf(),
-                source,
-            }
-        })
+    let fail = |source| OutputError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let prefix = format!(
+        ".{}.",
+        path.file_name().unwrap_or_default().to_string_lossy()
+    );
+    let tmp = tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(fail)?;
+    // `write` opens the file by its path; the handle is dropped (the file kept) until persisted.
+    let tmp = tmp.into_temp_path();
+    write(&tmp).map_err(fail)?;
+    tmp.persist(path).map_err(|e| fail(e.error))
 }
 
 /// The header of the per-iteration table for `n` joints: k, max|e_j| per joint, the RMS error,

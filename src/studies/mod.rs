@@ -7,3 +7,4 @@ pub mod bench;
 pub mod compare;
 pub mod eta_limit;
 pub mod robustness;
+pub mod sweep;

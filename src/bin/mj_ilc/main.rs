@@ -1,8 +1,8 @@
 //! `mj_ilc`: runs the paper's DOB-ILC (or any arm's) on MuJoCo and reports per iteration.
 //!
 //! Exit codes: 0 completed; 2 bad input (flags, scenario file, model, output folder); 3 a run
-//! the command reports diverged or is diverging; 4 MuJoCo stopped the process; 1 any other
-//! failure (e.g. a write error, stdout that cannot be written). This binary only parses
+//! the command reports diverged or is diverging; 4 MuJoCo stopped the process; 5 `sweep merge`
+//! found cases missing (the table is written without them); 1 any other failure (e.g. a write error, stdout that cannot be written). This binary only parses
 //! arguments, calls the library and maps exit codes.
 
 use std::process::ExitCode;
@@ -20,6 +20,7 @@ mod progress;
 mod robustness;
 mod run;
 mod scenario_args;
+mod sweep;
 
 pub use scenario_args::{
     build_scenario, in_config, validated, with_flags, OutputArgs, ScenarioArgs,
@@ -73,6 +74,9 @@ enum Command {
     /// run's files takes; prints the medians.
     #[command(allow_negative_numbers = true)]
     Bench(bench::BenchArgs),
+    /// Parameter sweeps: `plan` lists the cases of a sweep file, `run` runs them (all, or one
+    /// array task's share) into one folder, `merge` joins them into one table and figure.
+    Sweep(sweep::SweepArgs),
     /// Prints the chain description of an MJCF arm as JSON (bodies, joints, masses, centres of
     /// mass, inertia tensors, as MuJoCo compiled them), to use as `nominal.model` without MuJoCo's
     /// compiler.
@@ -162,6 +166,7 @@ fn main() -> ExitCode {
         Some(Command::Conditions(args)) => conditions::conditions(args),
         Some(Command::Bench(args)) => bench::bench(args),
         Some(Command::Chain(args)) => chain::chain(args),
+        Some(Command::Sweep(args)) => sweep::sweep(args),
     });
     // Output the reader closed (`| head`) is not an error; output that could not be written is,
     // reported once everything else is done (the files are written by then).

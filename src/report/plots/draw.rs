@@ -128,10 +128,18 @@ where
     chart
         .configure_mesh()
         .x_desc(&figure.x_label)
+        .x_labels(if figure.x_ticks.is_empty() {
+            10
+        } else {
+            figure.x_ticks.len().min(20)
+        })
         .y_desc(&panel.y_label)
         .label_style((FAMILY, 16))
         .axis_desc_style((FAMILY, 18))
-        .x_label_formatter(&|v| tick(*v, x_span))
+        .x_label_formatter(&|v| match categorical_tick(&figure.x_ticks, *v) {
+            Some(name) => name,
+            None => tick(*v, x_span),
+        })
         .y_label_formatter(&|v| tick(*v, y_span))
         .max_light_lines(if panel.log_y { 1 } else { 4 })
         .light_line_style(RGBColor(240, 240, 240))
@@ -175,8 +183,27 @@ where
         .draw()
 }
 
+/// The name of the categorical x position `v`: the tick at a whole number within the names,
+/// empty between them; `None` for a numeric axis.
+fn categorical_tick(names: &[String], v: f64) -> Option<String> {
+    if names.is_empty() {
+        return None;
+    }
+    let i = v.round();
+    Some(
+        if (v - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < names.len() {
+            names[i as usize].clone()
+        } else {
+            String::new()
+        },
+    )
+}
+
 /// The x range shared by the panels: the extent of every finite x.
 fn x_range(figure: &Figure) -> (f64, f64) {
+    if !figure.x_ticks.is_empty() {
+        return (-0.5, figure.x_ticks.len() as f64 - 0.5);
+    }
     let xs = figure
         .panels
         .iter()

@@ -66,6 +66,9 @@ pub struct Figure {
     pub title: String,
     /// x-axis label, with unit.
     pub x_label: String,
+    /// Names of the x positions 0, 1, 2, ... for a categorical x axis (each tick shows its
+    /// name); empty for a numeric axis.
+    pub x_ticks: Vec<String>,
     /// The panels, top to bottom.
     pub panels: Vec<Panel>,
 }
@@ -208,6 +211,7 @@ fn joint_figure(
         name: format!("fig{number}_{name}_{tag}"),
         title: format!("Fig. {number}: joint {joint} {what}, k = {k} ({label})"),
         x_label: "t [s]".into(),
+        x_ticks: Vec::new(),
         panels,
     }
 }
@@ -225,6 +229,7 @@ fn convergence_figure(label: &str, iterations: &[IterationStats]) -> Figure {
         name: "convergence".into(),
         title: format!("Tracking error per iteration ({label})"),
         x_label: "iteration k".into(),
+        x_ticks: Vec::new(),
         panels: vec![Panel {
             caption: String::new(),
             y_label: "error [rad] (log scale)".into(),
@@ -264,6 +269,7 @@ fn per_joint_figure(
         name: name.into(),
         title,
         x_label: "t [s]".into(),
+        x_ticks: Vec::new(),
         panels: (0..joints).map(panel).collect(),
     }
 }
@@ -361,6 +367,11 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(120, 120, 120),
 ];
 
+/// The colours of figures with many curves, in order.
+pub(crate) fn palette() -> &'static [RGBColor] {
+    &PALETTE
+}
+
 /// RMS error against iteration for several runs on one log-scale panel (`compare`,
 /// `robustness`): `runs` are (legend, RMS error of k = 1, 2, ...).
 pub fn rms_comparison(name: &str, title: String, runs: &[(String, Vec<f64>)]) -> Figure {
@@ -383,6 +394,7 @@ pub fn rms_comparison(name: &str, title: String, runs: &[(String, Vec<f64>)]) ->
         name: name.to_string(),
         title,
         x_label: "iteration k".into(),
+        x_ticks: Vec::new(),
         panels: vec![Panel {
             caption: String::new(),
             y_label: "RMS error [rad] (log scale)".into(),

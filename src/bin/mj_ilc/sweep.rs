@@ -1,0 +1,303 @@
+//! `mj_ilc sweep`: plan, run (all cases, or one task's share) and merge a parameter sweep.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::{Args, Subcommand};
+use rayon::prelude::*;
+
+use mj_ilc::report::sweep::{self as layout, MergeError, SweepDir};
+use mj_ilc::report::OutputError;
+use mj_ilc::studies::sweep::{CaseStatus, Models, Partition, Sweep};
+
+use crate::progress::Progress;
+use crate::Failure;
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    command: SweepCommand,
+}
+
+#[derive(Debug, Subcommand)]
+enum SweepCommand {
+    /// Prints the number of cases N and one line per case (id and values); every case is built
+    /// and validated, nothing runs
+    Plan {
+        /// The sweep file (JSON: "base", "axes", "cases"; see the README)
+        sweep: PathBuf,
+        /// Print the plan as JSON instead
+        #[arg(long)]
+        json: bool,
+    },
+    /// Runs the cases (all, or with --index/--count one task's share) on every core; each case
+    /// writes DIR/cases/<id>/, and a case already there is skipped, so a killed sweep resumes
+    Run(RunArgs),
+    /// Joins every case folder of DIR into DIR/sweep.csv and DIR/sweep.json and draws
+    /// DIR/sweep.png/.svg; says which cases are missing or failed (exit 5 if any is missing)
+    Merge {
+        /// The sweep's output folder (the --out of `sweep run`)
+        dir: PathBuf,
+        /// Skip the figure
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The sweep file
+    sweep: PathBuf,
+
+    /// Output folder of the sweep, shared by all its tasks
+    #[arg(long, value_name = "DIR", default_value = "results/sweep")]
+    out: PathBuf,
+
+    /// Run only the cases with id ≡ I (mod --count) [default: $SLURM_ARRAY_TASK_ID minus
+    /// $SLURM_ARRAY_TASK_MIN, or $JOB_COMPLETION_INDEX; without any, every case]
+    #[arg(long, value_name = "I")]
+    index: Option<usize>,
+
+    /// The number of tasks the sweep is split into [default: $SLURM_ARRAY_TASK_COUNT]
+    #[arg(long, value_name = "N")]
+    count: Option<usize>,
+
+    /// Also write each case's figures, traces and index.html (as a single run does)
+    #[arg(long)]
+    plots: bool,
+}
+
+pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
+    match &args.command {
+        SweepCommand::Plan { sweep, json } => plan(sweep, *json),
+        SweepCommand::Run(args) => run(args),
+        SweepCommand::Merge { dir, no_plots } => merge(dir, !no_plots),
+    }
+}
+
+fn plan(path: &Path, json: bool) -> Result<(), Failure> {
+    let sweep = Sweep::from_file(path).map_err(Failure::input)?;
+    if json {
+        let plan = layout::Plan::of(&sweep);
+        let text = serde_json::to_string_pretty(&plan).map_err(Failure::output)?;
+        outln!("{text}");
+        return Ok(());
+    }
+    outln!(
+        "{} cases (sweep file SHA-256 {})",
+        sweep.cases.len(),
+        sweep.sha256
+    );
+    for case in &sweep.cases {
+        outln!("{:>6}  {}", case.id, case.describe());
+    }
+    Ok(())
+}
+
+/// An environment variable as a whole number; `None` if unset, an error naming it if not one.
+fn env_number(name: &str) -> Result<Option<usize>, Failure> {
+    match std::env::var(name) {
+        Err(_) => Ok(None),
+        Ok(v) => v.trim().parse().map(Some).map_err(|_| {
+            Failure::input(format!(
+                "environment variable {name} = {v:?}: expected a whole number >= 0"
+            ))
+        }),
+    }
+}
+
+/// The task's share: the flags, else the array engine's environment, else every case.
+fn partition(args: &RunArgs) -> Result<Partition, Failure> {
+    let slurm_index = match env_number("SLURM_ARRAY_TASK_ID")? {
+        Some(id) => {
+            let min = env_number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            Some(id.checked_sub(min).ok_or_else(|| {
+                Failure::input(format!(
+                    "SLURM_ARRAY_TASK_ID = {id} is below SLURM_ARRAY_TASK_MIN = {min}"
+                ))
+            })?)
+        }
+        None => None,
+    };
+    let index = match args.index {
+        Some(i) => Some(i),
+        None => slurm_index.or(env_number("JOB_COMPLETION_INDEX")?),
+    };
+    let count = match args.count {
+        Some(n) => Some(n),
+        None => env_number("SLURM_ARRAY_TASK_COUNT")?,
+    };
+    match (index, count) {
+        (None, None) => Ok(Partition::ALL),
+        (Some(_), None) => Err(Failure::input(
+            "--index without --count: give the number of tasks (--count N; Slurm sets \
+             SLURM_ARRAY_TASK_COUNT, Kubernetes does not)",
+        )),
+        (None, Some(_)) => Err(Failure::input(
+            "--count without --index: give this task's index (--index I, or run it as a Slurm \
+             array task or Kubernetes indexed job)",
+        )),
+        (Some(i), Some(n)) => Partition::new(i, n).map_err(|e| {
+            Failure::input(format!(
+                "--index {i} --count {n}: {e} (SLURM_ARRAY_TASK_ID is taken from \
+                 SLURM_ARRAY_TASK_MIN, so --array=1-3 is 3 tasks 0..2)"
+            ))
+        }),
+    }
+}
+
+/// An output folder that cannot be used is bad input; a failed write is not.
+fn output_failure(e: OutputError) -> Failure {
+    match e {
+        OutputError::Folder { .. } | OutputError::NotAResultSet { .. } => Failure::input(e),
+        other => Failure::output(other),
+    }
+}
+
+fn run(args: &RunArgs) -> Result<(), Failure> {
+    let sweep = Sweep::from_file(&args.sweep).map_err(Failure::input)?;
+    let partition = partition(args)?;
+    let dir = SweepDir::open(&args.out, &sweep).map_err(output_failure)?;
+    let owned: Vec<_> = sweep.owned(partition).collect();
+    let todo: Vec<_> = owned
+        .iter()
+        .filter(|c| !dir.is_done(c.id))
+        .copied()
+        .collect();
+    let share = if partition == Partition::ALL {
+        String::new()
+    } else {
+        format!(
+            " (task {} of {}: ids ≡ {} mod {})",
+            partition.index(),
+            partition.count(),
+            partition.index(),
+            partition.count()
+        )
+    };
+    outln!(
+        "sweep {}: {} cases; this task{share} has {}, {} already done, {} to run",
+        args.sweep.display(),
+        sweep.cases.len(),
+        owned.len(),
+        owned.len() - todo.len(),
+        todo.len()
+    );
+    let started = Instant::now();
+    let models = Models::load(todo.iter().copied());
+    let progress = Progress::new(todo.len(), "case");
+    let records = todo
+        .par_iter()
+        .map(|case| {
+            let record = dir.run_case(case, &models, args.plots)?;
+            progress.inc();
+            let result = match (record.status, record.final_rms_error) {
+                (CaseStatus::Failed, _) => {
+                    format!("failed: {}", record.error.as_deref().unwrap_or(""))
+                }
+                (status, Some(e)) => format!("{}, final RMS error {e:.5e} rad", status.as_str()),
+                (status, None) => status.as_str().to_string(),
+            };
+            progress.println(&format!(
+                "case {:>4} ({}): {result}, {:.2} s",
+                case.id,
+                case.describe(),
+                record.wall_time_s
+            ));
+            Ok(record)
+        })
+        .collect::<Result<Vec<_>, OutputError>>();
+    progress.finish();
+    let records = records.map_err(Failure::output)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let count = |s: CaseStatus| records.iter().filter(|r| r.status == s).count();
+    if !records.is_empty() {
+        outln!(
+            "ran {} cases in {elapsed:.2} s ({:.2} cases/s on {} threads): {} completed, {} \
+             diverging, {} diverged, {} failed",
+            records.len(),
+            records.len() as f64 / elapsed,
+            rayon::current_num_threads(),
+            count(CaseStatus::Completed),
+            count(CaseStatus::Diverging),
+            count(CaseStatus::Diverged),
+            count(CaseStatus::Failed)
+        );
+    }
+    outln!(
+        "then: mj_ilc sweep merge {} (once every task is done)",
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Ids as ranges: `0-3, 7, 9-10`.
+fn ranges(ids: &[usize]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < ids.len() {
+        let mut j = i;
+        while j + 1 < ids.len() && ids[j + 1] == ids[j] + 1 {
+            j += 1;
+        }
+        out.push(if i == j {
+            ids[i].to_string()
+        } else {
+            format!("{}-{}", ids[i], ids[j])
+        });
+        i = j + 1;
+    }
+    out.join(", ")
+}
+
+fn merge(dir: &Path, plots: bool) -> Result<(), Failure> {
+    let (merged, written) = layout::merge(dir, plots).map_err(|e| match e {
+        MergeError::Output(o) => Failure::output(o),
+        other => Failure::input(other),
+    })?;
+    outln!(
+        "{} of {} cases merged into {}",
+        merged.rows.len(),
+        merged.cases,
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if !merged.failed.is_empty() {
+        outln!(
+            "failed ({}): {}",
+            merged.failed.len(),
+            ranges(&merged.failed)
+        );
+        for r in merged
+            .rows
+            .iter()
+            .filter(|r| r.status == CaseStatus::Failed)
+        {
+            outln!("  case {}: {}", r.id, r.error.as_deref().unwrap_or(""));
+        }
+    }
+    if !merged.diverged.is_empty() {
+        outln!(
+            "diverged or diverging ({}): {}",
+            merged.diverged.len(),
+            ranges(&merged.diverged)
+        );
+    }
+    if merged.missing.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 5,
+            message: format!(
+                "{} of {} cases are missing (not run yet, still running, or killed): {}; run \
+                 `mj_ilc sweep run` again to finish them",
+                merged.missing.len(),
+                merged.cases,
+                ranges(&merged.missing)
+            ),
+        })
+    }
+}

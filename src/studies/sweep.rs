@@ -1,0 +1,688 @@
+//! Parameter sweeps: one base scenario, the full product of axes of values (and/or an explicit
+//! list of cases), each case a complete, validated scenario with a stable id.
+//!
+//! A sweep file is JSON:
+//!
+//! ```json
+//! {
+//!   "base": { "iterations": 20 },
+//!   "axes": { "gains.eta": [1, 3, 10], "plant.model": ["../models/plants/payload.xml"] },
+//!   "cases": [ { "learning.law": "arimoto" } ]
+//! }
+//! ```
+//!
+//! - `base`: a scenario object, or the path of a scenario file (or of a `summary.json`); `{}`
+//!   (the paper's scenario) if absent.
+//! - `axes`: key path → the values it takes. A key path is any key of a scenario file, written
+//!   with dots (`gains.eta`, `learning.law`, `plant.model`, `noise.q_std`); `seeds` is
+//!   `noise.seed`. A value replaces the base's value at that key whole.
+//! - `cases`: further cases, each an object of key path → value applied to the base.
+//!
+//! Case ids: the product of the axes first, numbered like nested loops in the order the axes are
+//! written, the first axis outermost and the last one varying fastest
+//! (id = ((i₁ n₂ + i₂) n₃ + i₃)… for value indices i and axis lengths n); then the explicit
+//! cases, in their order. Relative model paths in the sweep file resolve against its folder; in
+//! a base scenario file, against that file's folder.
+//!
+//! [`Sweep::from_file`] builds and validates every case before anything runs, so a value a key
+//! does not accept is an error naming the case. A case's plant file is only loaded when the case
+//! runs ([`Models`], [`run_case`]): a missing or wrong plant fails that case, not the sweep.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use sha2::{Digest, Sha256};
+
+use crate::experiment::{IterationStats, Status, Trace};
+use crate::mujoco::Model;
+use crate::plant::load_arm_model;
+use crate::scenario::{self, ScenarioError, ValidScenario};
+use crate::study::{self, RunError, Study};
+
+/// The axis name that stands for `noise.seed`.
+pub const SEEDS: &str = "seeds";
+
+/// Most cases a sweep may have: far beyond any study on a cluster, it keeps a typo (an axis of
+/// a million values squared) from allocating without end.
+pub const MAX_CASES: usize = 1_000_000;
+
+/// Largest sweep file read, bytes.
+pub const MAX_SWEEP_BYTES: u64 = 64 << 20;
+
+/// Why a sweep file cannot be used. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// The file cannot be read.
+    #[error("{path}: cannot read the sweep file: {source}")]
+    Read {
+        /// The sweep file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not a sweep object (unknown key, wrong type, not JSON).
+    #[error("{path}: {key}: {message}")]
+    Parse {
+        /// The sweep file.
+        path: PathBuf,
+        /// Key path of the problem in the sweep file (`.` for the top level).
+        key: String,
+        /// What is wrong and what is expected.
+        message: String,
+    },
+    /// An axis or a case names a key the scenario does not have.
+    #[error(
+        "{path}: {at}: the scenario has no key \"{key}\" (expected a key path of a scenario \
+         file, e.g. gains.eta, learning.law, plant.model, noise.q_std, or \"seeds\")"
+    )]
+    UnknownKey {
+        /// The sweep file.
+        path: PathBuf,
+        /// Where in the sweep file (`axes`, `cases[2]`).
+        at: String,
+        /// The key path.
+        key: String,
+    },
+    /// An axis without values.
+    #[error("{path}: axes.{key}: an empty list: expected at least one value")]
+    EmptyAxis {
+        /// The sweep file.
+        path: PathBuf,
+        /// The axis.
+        key: String,
+    },
+    /// Neither axes nor cases.
+    #[error("{path}: no cases: expected \"axes\" with values, or \"cases\", or both")]
+    NoCases {
+        /// The sweep file.
+        path: PathBuf,
+    },
+    /// More cases than [`MAX_CASES`].
+    #[error("{path}: {count} cases: expected at most {MAX_CASES}")]
+    TooManyCases {
+        /// The sweep file.
+        path: PathBuf,
+        /// How many the axes and cases make.
+        count: f64,
+    },
+    /// The base scenario file cannot be used.
+    #[error("{path}: base: {source}")]
+    Base {
+        /// The sweep file.
+        path: PathBuf,
+        /// What is wrong with the base scenario.
+        #[source]
+        source: ScenarioError,
+    },
+    /// A case is not a valid scenario.
+    #[error("{path}: case {id} ({values}): {problem}")]
+    Case {
+        /// The sweep file.
+        path: PathBuf,
+        /// The case id.
+        id: usize,
+        /// Its values, as `key = value, ...`.
+        values: String,
+        /// What is wrong, by scenario key path.
+        problem: String,
+    },
+}
+
+/// The sweep file as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    #[serde(default)]
+    base: Option<Value>,
+    #[serde(default)]
+    axes: Map<String, Value>,
+    #[serde(default)]
+    cases: Vec<Map<String, Value>>,
+}
+
+/// One axis: a key path and its values, as written.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Axis {
+    /// The key path (`seeds` for `noise.seed`).
+    pub key: String,
+    /// Its values, as written in the sweep file.
+    pub values: Vec<Value>,
+}
+
+/// One case of a sweep.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Its id, from 0 (see the module's documentation for the order).
+    pub id: usize,
+    /// The values it sets, key path → value as written in the sweep file.
+    pub values: Map<String, Value>,
+    /// The complete scenario.
+    pub scenario: ValidScenario,
+}
+
+impl Case {
+    /// Its values as `key = value, ...` (values as compact JSON).
+    pub fn describe(&self) -> String {
+        describe(&self.values)
+    }
+}
+
+fn describe(values: &Map<String, Value>) -> String {
+    let parts: Vec<String> = values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+    if parts.is_empty() {
+        "the base scenario".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// A sweep: every case, built and validated.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The sweep file.
+    pub file: PathBuf,
+    /// SHA-256 of the sweep file's bytes, lower-case hex: what ties a case's results to the file
+    /// that defined it.
+    pub sha256: String,
+    /// The axes, in the order written.
+    pub axes: Vec<Axis>,
+    /// Every key path a case sets: the axes' in order, then the explicit cases' new ones in the
+    /// order they first appear.
+    pub columns: Vec<String>,
+    /// The cases, by id.
+    pub cases: Vec<Case>,
+}
+
+impl Sweep {
+    /// Reads the sweep file at `path` and builds every case.
+    ///
+    /// # Errors
+    /// The file cannot be read or is not a sweep object; an axis or case names a key the
+    /// scenario does not have; an empty axis; no cases; a case that is not a valid scenario
+    /// (named by its id and values).
+    pub fn from_file(path: &Path) -> Result<Sweep, SweepError> {
+        let bytes = read_limited(path).map_err(|source| SweepError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let parse = |key: String, message: String| SweepError::Parse {
+            path: path.to_path_buf(),
+            key,
+            message,
+        };
+        let text = std::str::from_utf8(&bytes)
+            .map_err(|e| parse(".".into(), format!("not UTF-8 text: {e}")))?;
+        let mut de = serde_json::Deserializer::from_str(text);
+        let file: SweepFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let key = e.path().to_string();
+            parse(key, e.into_inner().to_string())
+        })?;
+        de.end()
+            .map_err(|e| parse(".".into(), format!("not valid JSON: {e}")))?;
+        let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+        let base = base_value(path, &dir, file.base)?;
+
+        let mut axes = Vec::with_capacity(file.axes.len());
+        for (key, values) in file.axes {
+            check_key(path, "axes", &key)?;
+            let Value::Array(values) = values else {
+                return Err(parse(
+                    format!("axes.{key}"),
+                    format!("expected a list of values, found {values}"),
+                ));
+            };
+            if values.is_empty() {
+                return Err(SweepError::EmptyAxis {
+                    path: path.to_path_buf(),
+                    key,
+                });
+            }
+            axes.push(Axis { key, values });
+        }
+        for (i, case) in file.cases.iter().enumerate() {
+            for key in case.keys() {
+                check_key(path, &format!("cases[{i}]"), key)?;
+            }
+        }
+        let product = if axes.is_empty() {
+            0.0
+        } else {
+            axes.iter().map(|a| a.values.len() as f64).product::<f64>()
+        };
+        let count = product + file.cases.len() as f64;
+        if count == 0.0 {
+            return Err(SweepError::NoCases {
+                path: path.to_path_buf(),
+            });
+        }
+        if count > MAX_CASES as f64 {
+            return Err(SweepError::TooManyCases {
+                path: path.to_path_buf(),
+                count,
+            });
+        }
+        let mut columns: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
+        for case in &file.cases {
+            for key in case.keys() {
+                if !columns.contains(key) {
+                    columns.push(key.clone());
+                }
+            }
+        }
+        let mut values: Vec<Map<String, Value>> = (0..product as usize)
+            .map(|id| product_values(&axes, id))
+            .collect();
+        values.extend(file.cases);
+        let cases = values
+            .into_par_iter()
+            .enumerate()
+            .map(|(id, values)| build_case(path, &dir, &base, id, values))
+            .collect::<Result<Vec<Case>, SweepError>>()?;
+        Ok(Sweep {
+            file: path.to_path_buf(),
+            sha256: hex_sha256(&bytes),
+            axes,
+            columns,
+            cases,
+        })
+    }
+
+    /// The cases `partition` owns, in id order.
+    pub fn owned(&self, partition: Partition) -> impl Iterator<Item = &Case> {
+        self.cases.iter().filter(move |c| partition.owns(c.id))
+    }
+}
+
+/// The values of product case `id`: the first axis outermost, the last fastest.
+fn product_values(axes: &[Axis], id: usize) -> Map<String, Value> {
+    let mut rest = id;
+    let mut picks = vec![0; axes.len()];
+    for (pick, axis) in picks.iter_mut().zip(axes).rev() {
+        *pick = rest % axis.values.len();
+        rest /= axis.values.len();
+    }
+    axes.iter()
+        .zip(picks)
+        .map(|(a, i)| (a.key.clone(), a.values[i].clone()))
+        .collect()
+}
+
+/// The base scenario as a JSON object, its model paths resolved.
+fn base_value(path: &Path, dir: &Path, base: Option<Value>) -> Result<Value, SweepError> {
+    match base {
+        None => Ok(Value::Object(Map::new())),
+        Some(Value::String(file)) => {
+            let file = dir.join(file);
+            let (value, prefix) =
+                scenario::scenario_value(&file).map_err(|source| SweepError::Base {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
+            // A summary's scenario is re-checked as a scenario of its own file.
+            scenario::from_value(value.clone(), &file, prefix).map_err(|source| {
+                SweepError::Base {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
+            Ok(value)
+        }
+        Some(mut value @ Value::Object(_)) => {
+            scenario::resolve_model_paths(&mut value, dir);
+            Ok(value)
+        }
+        Some(other) => Err(SweepError::Parse {
+            path: path.to_path_buf(),
+            key: "base".into(),
+            message: format!(
+                "expected a scenario object or the path of a scenario file, found {other}"
+            ),
+        }),
+    }
+}
+
+fn check_key(path: &Path, at: &str, key: &str) -> Result<(), SweepError> {
+    if key == SEEDS || scenario::has_key(key) {
+        Ok(())
+    } else {
+        Err(SweepError::UnknownKey {
+            path: path.to_path_buf(),
+            at: at.into(),
+            key: key.into(),
+        })
+    }
+}
+
+/// The base with `values` set, as a validated scenario.
+fn build_case(
+    path: &Path,
+    dir: &Path,
+    base: &Value,
+    id: usize,
+    values: Map<String, Value>,
+) -> Result<Case, SweepError> {
+    let fail = |problem: String| SweepError::Case {
+        path: path.to_path_buf(),
+        id,
+        values: describe(&values),
+        problem,
+    };
+    let mut doc = base.clone();
+    for (key, value) in &values {
+        let key = if key == SEEDS { "noise.seed" } else { key };
+        let mut value = value.clone();
+        if let (Value::String(p), "plant.model" | "nominal.model") = (&mut value, key) {
+            if Path::new(p.as_str()).is_relative() {
+                *p = dir.join(p.as_str()).to_string_lossy().into_owned();
+            }
+        }
+        set_path(&mut doc, key, value)
+            .map_err(|at| fail(format!("{at}: holds a value, not an object")))?;
+    }
+    let scenario = scenario::from_value(doc, path, "").map_err(|e| {
+        fail(match e {
+            ScenarioError::Parse { key, message, .. } => format!("{key}: {message}"),
+            ScenarioError::Invalid { invalid, .. } => invalid.to_string(),
+            other => other.to_string(),
+        })
+    })?;
+    if values.contains_key(SEEDS) {
+        let noisy = scenario
+            .noise
+            .is_some_and(|n| n.q_std > 0.0 || n.qd_std > 0.0);
+        if !noisy {
+            return Err(fail(
+                "seeds: the scenario has no noise to seed (give noise.q_std or noise.qd_std > 0)"
+                    .into(),
+            ));
+        }
+    }
+    Ok(Case {
+        id,
+        values,
+        scenario,
+    })
+}
+
+/// Sets the dotted `key` of the object `doc` to `value`, creating the objects on the way (a
+/// `null` on the way becomes an object). Err: the key path at which a non-object stands.
+fn set_path(doc: &mut Value, key: &str, value: Value) -> Result<(), String> {
+    let mut at = doc;
+    let parts: Vec<&str> = key.split('.').collect();
+    for (n, part) in parts.iter().enumerate() {
+        if at.is_null() {
+            *at = Value::Object(Map::new());
+        }
+        let Value::Object(map) = at else {
+            return Err(parts[..n].join("."));
+        };
+        if n + 1 == parts.len() {
+            map.insert((*part).to_string(), value);
+            return Ok(());
+        }
+        at = map
+            .entry((*part).to_string())
+            .or_insert(Value::Object(Map::new()));
+    }
+    Ok(())
+}
+
+fn read_limited(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::other("not a regular file"));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_SWEEP_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_SWEEP_BYTES {
+        return Err(std::io::Error::other(format!(
+            "larger than {} MiB, the most a sweep file may be",
+            MAX_SWEEP_BYTES >> 20
+        )));
+    }
+    Ok(bytes)
+}
+
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn hex_sha256(bytes: &[u8]) -> String {
+    use std::fmt::Write as _;
+    let digest = Sha256::digest(bytes);
+    let mut out = String::with_capacity(64);
+    for b in digest {
+        let _ = write!(out, "{b:02x}");
+    }
+    out
+}
+
+/// One task's share of a sweep: the cases with id ≡ `index` (mod `count`), as a Slurm array
+/// task, a GNU parallel job or a Kubernetes indexed job runs them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Partition {
+    index: usize,
+    count: usize,
+}
+
+/// `index` or `count` out of range.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("index {index} of count {count}: expected a count >= 1 and an index from 0 to count - 1")]
+pub struct PartitionError {
+    /// The index given.
+    pub index: usize,
+    /// The count given.
+    pub count: usize,
+}
+
+impl Partition {
+    /// Every case.
+    pub const ALL: Partition = Partition { index: 0, count: 1 };
+
+    /// Task `index` of `count`.
+    ///
+    /// # Errors
+    /// `count` is 0 or `index` ≥ `count`.
+    pub fn new(index: usize, count: usize) -> Result<Partition, PartitionError> {
+        if count == 0 || index >= count {
+            Err(PartitionError { index, count })
+        } else {
+            Ok(Partition { index, count })
+        }
+    }
+
+    /// Whether case `id` is this task's.
+    pub fn owns(self, id: usize) -> bool {
+        id % self.count == self.index
+    }
+
+    /// The task's index.
+    pub fn index(self) -> usize {
+        self.index
+    }
+
+    /// The number of tasks.
+    pub fn count(self) -> usize {
+        self.count
+    }
+}
+
+/// The plant models of a set of cases, each file loaded and checked once (per control period)
+/// and shared read-only by every case and worker that runs on it.
+#[derive(Debug, Default)]
+pub struct Models {
+    loaded: HashMap<(Option<PathBuf>, u64), Result<Arc<Model>, String>>,
+}
+
+impl Models {
+    /// Loads the plant of every case in `cases`, in parallel; a file that cannot be loaded is
+    /// kept as its error, for the cases that use it to report.
+    pub fn load<'a>(cases: impl IntoIterator<Item = &'a Case>) -> Models {
+        let mut keys: Vec<(Option<PathBuf>, u64)> = cases
+            .into_iter()
+            .map(|c| (c.scenario.plant.model.clone(), c.scenario.dt.to_bits()))
+            .collect();
+        keys.sort();
+        keys.dedup();
+        let loaded = keys
+            .into_par_iter()
+            .map(|key| {
+                let model = load_arm_model(key.0.as_deref(), f64::from_bits(key.1))
+                    .map_err(|e| e.to_string());
+                (key, model)
+            })
+            .collect();
+        Models { loaded }
+    }
+
+    /// The plant of `scenario`.
+    ///
+    /// # Errors
+    /// Its file could not be loaded (the message names it), or it was not among the cases loaded.
+    pub fn get(&self, scenario: &ValidScenario) -> Result<&Arc<Model>, String> {
+        let key = (scenario.plant.model.clone(), scenario.dt.to_bits());
+        match self.loaded.get(&key) {
+            Some(Ok(model)) => Ok(model),
+            Some(Err(e)) => Err(e.clone()),
+            None => Err("the plant of this case was not loaded".into()),
+        }
+    }
+}
+
+/// How a case ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CaseStatus {
+    /// Every iteration ran and the error never grew past [`crate::experiment::DIVERGING_FACTOR`].
+    Completed,
+    /// Every iteration ran but the learning diverges.
+    Diverging,
+    /// The simulation blew up.
+    Diverged,
+    /// The case could not run (its plant file, say); its `error` says why.
+    Failed,
+}
+
+impl CaseStatus {
+    /// The exit status `mj_ilc` gives a single run that ends so: 0 completed, 3 diverging or
+    /// diverged, 2 a case that could not run (bad input).
+    pub fn exit_status(self) -> u8 {
+        match self {
+            CaseStatus::Completed => 0,
+            CaseStatus::Diverging | CaseStatus::Diverged => 3,
+            CaseStatus::Failed => 2,
+        }
+    }
+
+    /// As in `case.json` and `sweep.csv`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CaseStatus::Completed => "completed",
+            CaseStatus::Diverging => "diverging",
+            CaseStatus::Diverged => "diverged",
+            CaseStatus::Failed => "failed",
+        }
+    }
+}
+
+impl From<Status> for CaseStatus {
+    fn from(s: Status) -> Self {
+        match s {
+            Status::Completed => CaseStatus::Completed,
+            Status::Diverging => CaseStatus::Diverging,
+            Status::Diverged => CaseStatus::Diverged,
+        }
+    }
+}
+
+/// Why a case could not run: its plant, or a scenario value that does not fit its plant.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CaseError {
+    /// The plant file could not be loaded or is not an arm.
+    #[error("{0}")]
+    Model(String),
+    /// The run could not start on that plant.
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+/// Runs `case` on its plant from `models`, with the d̂ check of [`study::run`]; `on_iteration`
+/// sees each iteration as it ends.
+///
+/// # Errors
+/// The case's plant could not be loaded, or the case does not fit it.
+pub fn run_case(
+    case: &Case,
+    models: &Models,
+    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
+) -> Result<(Arc<Model>, Study), CaseError> {
+    let model = models.get(&case.scenario).map_err(CaseError::Model)?;
+    let study = study::run(&case.scenario, model, on_iteration)?;
+    Ok((Arc::clone(model), study))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn axes(lens: &[usize]) -> Vec<Axis> {
+        lens.iter()
+            .enumerate()
+            .map(|(a, &n)| Axis {
+                key: format!("a{a}"),
+                values: (0..n).map(|v| Value::from(v as u64)).collect(),
+            })
+            .collect()
+    }
+
+    /// The documented order: nested loops, the first axis outermost.
+    #[test]
+    fn product_ids_run_like_nested_loops() {
+        let ax = axes(&[2, 3, 4]);
+        let mut id = 0;
+        for i in 0..2u64 {
+            for j in 0..3u64 {
+                for k in 0..4u64 {
+                    let v = product_values(&ax, id);
+                    assert_eq!(
+                        (v["a0"].as_u64(), v["a1"].as_u64(), v["a2"].as_u64()),
+                        (Some(i), Some(j), Some(k)),
+                        "id {id}"
+                    );
+                    id += 1;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn partitions_cover_every_id_once() {
+        let parts: Vec<Partition> = (0..3).map(|i| Partition::new(i, 3).unwrap()).collect();
+        for id in 0..20 {
+            assert_eq!(parts.iter().filter(|p| p.owns(id)).count(), 1);
+        }
+        assert!(Partition::new(3, 3).is_err());
+        assert!(Partition::new(0, 0).is_err());
+    }
+
+    #[test]
+    fn set_path_creates_objects_and_refuses_values_on_the_way() {
+        let mut doc = serde_json::json!({"gains": {"eta": 3.0}, "noise": null});
+        set_path(&mut doc, "gains.kv", Value::from(10.0)).unwrap();
+        set_path(&mut doc, "noise.seed", Value::from(4)).unwrap();
+        assert_eq!(doc["gains"]["eta"], 3.0);
+        assert_eq!(doc["gains"]["kv"], 10.0);
+        assert_eq!(doc["noise"]["seed"], 4);
+        assert_eq!(
+            set_path(&mut doc, "gains.eta.x", Value::from(1)),
+            Err("gains.eta".to_string())
+        );
+    }
+}
