@@ -125,13 +125,15 @@ fn padded(text: &str, width: usize) -> String {
     format!("{text:<0$}", width + marks)
 }
 
-/// The loop's speed: per measurement its median time, time per step and speed over real time;
-/// the time to write a run's files (`writing`: seconds and figure count), if measured; and the
-/// co-simulation's and the main job's run's time per step over the bare `mj_step` loop's.
+/// The loop's speed: per measurement its median time, time per step and speed over real time,
+/// and its fastest time; the time to write a run's files (`writing`: median seconds and figure
+/// count), if measured; and, of the fastest runs and of the medians, the time per step of the
+/// co-simulation, of the main job's run and of the check at every iteration over the bare
+/// `mj_step` loop's.
 pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
     let steps = b.total_steps();
     let mut out = format!(
-        "{} iterations × {} steps of {} s, median of {}:\n",
+        "{} iterations × {} steps of {} s, {} runs of each (median, per step, speed; fastest):\n",
         b.iterations, b.steps, b.dt, b.repeat
     );
     for (name, t) in [
@@ -146,10 +148,12 @@ pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
     ] {
         let _ = writeln!(
             out,
-            "  {} {t:>9.3} s  {:>8.1} ns/step  {:>6.1}× real time",
+            "  {} {:>9.3} s  {:>8.1} ns/step  {:>6.1}× real time  {:>7.3} s",
             padded(name, 45),
-            t * 1e9 / steps,
-            steps * b.dt / t
+            t.median,
+            t.median * 1e9 / steps,
+            steps * b.dt / t.median,
+            t.fastest
         );
     }
     if let Some((t, figures)) = writing {
@@ -159,23 +163,35 @@ pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
             padded("writing the run's files", 45)
         );
     }
-    let _ = writeln!(
-        out,
-        "  co-simulation / bare mj_step: {:.3} ({} joints; the controller and the loop add {:.1} ns/step)",
-        b.ratio(),
-        b.joints,
-        (b.mujoco - b.bare_mj_step) * 1e9 / steps
-    );
     let checked = (1..=b.iterations)
         .filter(|&k| DhatCheck::default().checks(k, b.iterations))
         .count();
-    let _ = writeln!(
-        out,
-        "  main job's run / bare mj_step: {:.3} (d̂ checked at {checked} of {} iterations; at \
-         every iteration {:.3})",
-        b.default_ratio(),
-        b.iterations,
-        b.checked_ratio()
-    );
+    let added = (b.mujoco.fastest - b.bare_mj_step.fastest) * 1e9 / steps;
+    out.push_str("  per step over the bare mj_step loop, fastest runs (medians):\n");
+    for (name, t, note) in [
+        (
+            "co-simulation",
+            b.mujoco,
+            format!(
+                "{} joints; the controller and the loop add {added:.1} ns/step",
+                b.joints
+            ),
+        ),
+        (
+            "the main job's run",
+            b.default_run,
+            format!("d̂ checked at {checked} of {} iterations", b.iterations),
+        ),
+        ("d̂ check at every iteration", b.checked, String::new()),
+    ] {
+        let r = b.over_bare(t);
+        let line = format!(
+            "    {} {:.3} ({:.3})  {note}",
+            padded(name, 28),
+            r.fastest,
+            r.median
+        );
+        let _ = writeln!(out, "{}", line.trim_end());
+    }
     out
 }

@@ -1,7 +1,7 @@
 //! How fast the loop runs: a bare `mj_step` loop on the plant model beside the co-simulation on
 //! it, the run as the main job makes it (with its default d̂ check), the loop on the analytic
-//! plant, and the loop with the d̂ check at every iteration; medians of repeated runs. Measured
-//! and reported, never asserted in tests.
+//! plant, and the loop with the d̂ check at every iteration; the median and the fastest of
+//! repeated runs. Measured and reported, never asserted in tests.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -14,7 +14,28 @@ use crate::plant::{AnalyticPlant, MujocoPlant, Plant};
 use crate::scenario::ValidScenario;
 use crate::study::{self, DhatCheck};
 
-/// Median wall times of whole runs of the scenario, s.
+/// Wall times of repeated whole runs of one measurement, s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Timing {
+    /// The median.
+    pub median: f64,
+    /// The fastest. Other processes only ever add time, so on a shared machine this is the
+    /// closest to the code's own cost and the most repeatable figure (the ratios use it).
+    pub fastest: f64,
+}
+
+impl Timing {
+    /// The median and the fastest of `times` (not empty).
+    fn of(mut times: Vec<f64>) -> Timing {
+        times.sort_by(f64::total_cmp);
+        Timing {
+            median: times[times.len() / 2],
+            fastest: times[0],
+        }
+    }
+}
+
+/// Wall times of whole runs of the scenario.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LoopBench {
     /// Iterations per run.
@@ -25,19 +46,19 @@ pub struct LoopBench {
     pub dt: f64,
     /// Joints of the plant.
     pub joints: usize,
-    /// Runs each median is taken over.
+    /// Runs of each measurement.
     pub repeat: usize,
     /// `mj_step` alone on the plant model for as many steps (inputs set once, nothing read).
-    pub bare_mj_step: f64,
+    pub bare_mj_step: Timing,
     /// The co-simulation on the MuJoCo plant.
-    pub mujoco: f64,
+    pub mujoco: Timing,
     /// The run as the main job makes it: [`study::run`] with the default [`DhatCheck`], keeping
     /// the latest trace (writing the files not included).
-    pub default_run: f64,
+    pub default_run: Timing,
     /// The loop on the analytic RK4 plant with the nominal model's physics.
-    pub analytic: f64,
+    pub analytic: Timing,
     /// The MuJoCo loop with the d̂ check at every iteration (`mj_inverse` per sample).
-    pub checked: f64,
+    pub checked: Timing,
 }
 
 impl LoopBench {
@@ -46,19 +67,17 @@ impl LoopBench {
         (self.steps * self.iterations) as f64
     }
 
-    /// The co-simulation's time per step over the bare loop's.
+    /// `t`'s time per step over the bare loop's: of the fastest runs, and of the medians.
+    pub fn over_bare(&self, t: Timing) -> Timing {
+        Timing {
+            median: t.median / self.bare_mj_step.median,
+            fastest: t.fastest / self.bare_mj_step.fastest,
+        }
+    }
+
+    /// The co-simulation's time per step over the bare loop's, of the fastest runs.
     pub fn ratio(&self) -> f64 {
-        self.mujoco / self.bare_mj_step
-    }
-
-    /// The default run's time per step over the bare loop's.
-    pub fn default_ratio(&self) -> f64 {
-        self.default_run / self.bare_mj_step
-    }
-
-    /// The run with the d̂ check at every iteration over the bare loop's.
-    pub fn checked_ratio(&self) -> f64 {
-        self.checked / self.bare_mj_step
+        self.over_bare(self.mujoco).fastest
     }
 }
 
@@ -135,8 +154,8 @@ pub fn loop_speeds(
             completed(study::run(scenario, model, DhatCheck::Every, &mut |_, _| {})?.outcome)
         })?);
     }
-    let [bare, mujoco, default_run, checked] = times.map(median);
-    let analytic = median_of(repeat, || {
+    let [bare, mujoco, default_run, checked] = times.map(Timing::of);
+    let analytic = timings(repeat, || {
         let physics = scenario.nominal_model(model).map_err(RunError::from)?;
         loop_on(
             &mut AnalyticPlant::new(physics, scenario.dt),
@@ -164,17 +183,12 @@ fn timed(f: impl FnOnce() -> Result<(), BenchError>) -> Result<f64, BenchError> 
     Ok(start.elapsed().as_secs_f64())
 }
 
-fn median_of(
+fn timings(
     repeat: usize,
     mut f: impl FnMut() -> Result<(), BenchError>,
-) -> Result<f64, BenchError> {
+) -> Result<Timing, BenchError> {
     let times: Result<Vec<f64>, BenchError> = (0..repeat).map(|_| timed(&mut f)).collect();
-    Ok(median(times?))
-}
-
-fn median(mut times: Vec<f64>) -> f64 {
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+    Ok(Timing::of(times?))
 }
 
 fn loop_on(

@@ -15,7 +15,7 @@ use crate::{build_scenario, commit, result_set, Failure, ScenarioArgs};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Repetitions of each measurement; the median is printed
+    /// Repetitions of each measurement; the median and the fastest are printed
     #[arg(long, value_name = "R", default_value_t = 5)]
     repeat: usize,
 
