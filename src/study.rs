@@ -34,17 +34,18 @@ pub struct Study {
 
 /// At which iterations [`run`] checks d̂ against the torque the controller's model is missing
 /// ([`MissingTorque`]). The check calls `mj_inverse` at every sample of the iteration it checks,
-/// which costs about a fifth of that iteration's own simulation; it reads the recorded trace and
-/// changes nothing else of the run, and an iteration it checks gets the same value, to the bit,
-/// whatever the schedule.
+/// which costs about a fifth to a quarter of that iteration's own simulation; it reads the
+/// recorded trace and changes nothing else of the run, and an iteration it checks gets the same
+/// value, to the bit, whatever the schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[non_exhaustive]
 pub enum DhatCheck {
     /// Every iteration.
     Every,
-    /// k = 1, the last iteration, and k = 10, 100, 1000, … up to a tenth of the run: in a run of
-    /// 20 iterations or more at most a tenth of them (the paper's 20: k = 1 and 20).
+    /// The last iteration, and k = 10, 100, 1000, … up to a tenth of the run: in a run of 10
+    /// iterations or more at most a tenth of them (of the paper's 20, k = 20 alone). Not k = 1:
+    /// every learning law starts from d̂ = 0, where the error is exactly 1 by its definition.
     #[default]
     Sparse,
     /// None: `dhat_error` is all `None`.
@@ -57,7 +58,7 @@ impl DhatCheck {
         match self {
             DhatCheck::Every => true,
             DhatCheck::Sparse => {
-                k == 1 || k == iterations || (is_power_of_ten(k) && k <= iterations / 10)
+                k == iterations || (k >= 10 && is_power_of_ten(k) && 10 * k <= iterations)
             }
             DhatCheck::Off => false,
         }
@@ -290,22 +291,22 @@ mod tests {
     }
 
     #[test]
-    fn sparse_checks_the_first_the_last_and_powers_of_ten_up_to_a_tenth() {
+    fn sparse_checks_the_last_and_powers_of_ten_from_ten_up_to_a_tenth() {
         assert_eq!(checked(DhatCheck::Sparse, 1), [1]);
-        assert_eq!(checked(DhatCheck::Sparse, 2), [1, 2]);
-        assert_eq!(checked(DhatCheck::Sparse, 20), [1, 20]);
-        assert_eq!(checked(DhatCheck::Sparse, 99), [1, 99]);
-        assert_eq!(checked(DhatCheck::Sparse, 100), [1, 10, 100]);
-        assert_eq!(checked(DhatCheck::Sparse, 1000), [1, 10, 100, 1000]);
-        assert_eq!(checked(DhatCheck::Sparse, 1999), [1, 10, 100, 1999]);
+        assert_eq!(checked(DhatCheck::Sparse, 2), [2]);
+        assert_eq!(checked(DhatCheck::Sparse, 20), [20]);
+        assert_eq!(checked(DhatCheck::Sparse, 99), [99]);
+        assert_eq!(checked(DhatCheck::Sparse, 100), [10, 100]);
+        assert_eq!(checked(DhatCheck::Sparse, 1000), [10, 100, 1000]);
+        assert_eq!(checked(DhatCheck::Sparse, 1999), [10, 100, 1999]);
         assert_eq!(checked(DhatCheck::Every, 3), [1, 2, 3]);
         assert!(checked(DhatCheck::Off, 1000).is_empty());
     }
 
-    /// The cost bound the README states: from 20 iterations on, at most a tenth are checked.
+    /// The cost bound the README states: from 10 iterations on, at most a tenth are checked.
     #[test]
-    fn sparse_checks_at_most_a_tenth_of_a_run_of_twenty_or_more() {
-        for n in (20..2000).chain([10_000, 123_456, 1_000_000]) {
+    fn sparse_checks_at_most_a_tenth_of_a_run_of_ten_or_more() {
+        for n in (10..2000).chain([10_000, 123_456, 1_000_000]) {
             let count = (1..=n).filter(|&k| DhatCheck::Sparse.checks(k, n)).count();
             assert!(10 * count <= n, "{count} of {n} checked");
         }

@@ -85,7 +85,7 @@ fn run_with(scenario: &ValidScenario, check: DhatCheck) -> (Study, Vec<Vec<u64>>
     (study, traces)
 }
 
-/// 100 short iterations, so that `sparse` checks one in the middle (k = 10) besides the ends.
+/// 100 short iterations, so that `sparse` checks one in the middle (k = 10) besides the last.
 fn hundred_short_iterations() -> ValidScenario {
     ValidScenario::default()
         .with(|s| {
@@ -95,7 +95,7 @@ fn hundred_short_iterations() -> ValidScenario {
         .unwrap()
 }
 
-/// `sparse` checks k = 1, 10 and 100 of 100 iterations and gives there exactly the numbers of the
+/// `sparse` checks k = 10 and 100 of 100 iterations and gives there exactly the numbers of the
 /// check at every iteration, to the bit (the check of an iteration reads only its trace); every
 /// other entry is `None`, and `off` leaves them all `None`. Zero tolerance: the same arithmetic on
 /// the same trace must give the same bits.
@@ -112,14 +112,14 @@ fn sparse_check_equals_the_check_at_every_iteration_where_it_checks() {
         let k = i + 1;
         let e = e.unwrap_or_else(|| panic!("every: k = {k} not checked"));
         match s {
-            Some(s) if [1, 10, 100].contains(&k) => {
+            Some(s) if [10, 100].contains(&k) => {
                 assert_eq!(
                     s.to_bits(),
                     e.to_bits(),
                     "k = {k}: sparse {s:e}, every {e:e}"
                 )
             }
-            None if ![1, 10, 100].contains(&k) => {}
+            None if ![10, 100].contains(&k) => {}
             other => panic!("sparse at k = {k}: {other:?}"),
         }
     }
@@ -181,8 +181,8 @@ fn the_main_job_writes_null_for_an_iteration_it_does_not_check() {
     let dir = tempfile::tempdir().unwrap();
     let short = ["--iterations", "3", "--duration", "0.2", "--no-plots"];
     for (check, want) in [
-        (None, [true, false, true]),
-        (Some("sparse"), [true, false, true]),
+        (None, [false, false, true]),
+        (Some("sparse"), [false, false, true]),
         (Some("every"), [true, true, true]),
         (Some("off"), [false, false, false]),
     ] {
