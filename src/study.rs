@@ -34,9 +34,9 @@ pub struct Study {
 
 /// At which iterations [`run`] checks d̂ against the torque the controller's model is missing
 /// ([`MissingTorque`]). The check calls `mj_inverse` at every sample of the iteration it checks,
-/// which costs about a fifth to a quarter of that iteration's own simulation; it reads the
-/// recorded trace and changes nothing else of the run, and an iteration it checks gets the same
-/// value, to the bit, whatever the schedule.
+/// which costs about a quarter of that iteration's own simulation; it reads the recorded trace
+/// and changes nothing else of the run, and an iteration it checks gets the same value, to the
+/// bit, whatever the schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[non_exhaustive]
@@ -48,7 +48,7 @@ pub enum DhatCheck {
     /// every learning law starts from d̂ = 0, where the error is exactly 1 by its definition.
     #[default]
     Sparse,
-    /// None: `dhat_error` is all `None`.
+    /// None: every `dhat_error` entry is `None` (`null` in summary.json).
     Off,
 }
 

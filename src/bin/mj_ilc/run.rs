@@ -36,7 +36,7 @@ pub struct RunArgs {
     print_every: Option<usize>,
 
     /// At which iterations to check d̂ against the torque the controller's model is missing
-    /// (`mj_inverse` at every sample, about a fifth of an iteration's cost): `sparse` is the
+    /// (`mj_inverse` at every sample, about a quarter of an iteration's cost): `sparse` is the
     /// last and k = 10, 100, … up to a tenth of the run; the others are null in summary.json's
     /// dhat_error
     #[arg(long, value_name = "WHEN", value_enum, default_value_t = DhatCheck::default())]
