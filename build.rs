@@ -69,6 +69,33 @@ fn main() {
         fail(&format!("cannot write {}: {e}", out.display()));
     }
     embed_plot_font(&out_dir);
+    embed_git_commit();
+}
+
+/// Sets `MJ_ILC_GIT_COMMIT` to the checkout's HEAD commit (empty outside a git checkout or
+/// without git), for the provenance of every result; reruns when HEAD or its branch moves.
+fn embed_git_commit() {
+    let git = |args: &[&str]| -> Option<String> {
+        let out = std::process::Command::new("git").args(args).output().ok()?;
+        out.status
+            .success()
+            .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+            .filter(|s| !s.is_empty())
+    };
+    let commit = git(&["rev-parse", "HEAD"]).unwrap_or_default();
+    println!("cargo:rustc-env=MJ_ILC_GIT_COMMIT={commit}");
+    // Only files that exist: cargo reruns the script every time for one that does not.
+    let mut watched = vec!["HEAD".to_string(), "packed-refs".to_string()];
+    if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+        watched.push(branch);
+    }
+    for name in watched {
+        if let Some(path) = git(&["rev-parse", "--git-path", &name]) {
+            if std::path::Path::new(&path).is_file() {
+                println!("cargo:rerun-if-changed={path}");
+            }
+        }
+    }
 }
 
 const FONT_HINT: &str = "install the Debian package fonts-dejavu-core \

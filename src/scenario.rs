@@ -776,7 +776,9 @@ fn full_shape() -> serde_json::Value {
 
 /// The top-level keys of a `summary.json` (`report::Summary`, checked against a written one by a
 /// test).
-pub const SUMMARY_KEYS: [&str; 13] = [
+pub const SUMMARY_KEYS: [&str; 15] = [
+    "schema_version",
+    "provenance",
     "mujoco_version",
     "model",
     "scenario",

@@ -4,6 +4,7 @@
 pub mod conditions;
 pub(crate) mod html;
 pub mod plots;
+pub mod provenance;
 pub mod result_set;
 mod run_files;
 pub mod sweep;
@@ -86,9 +87,16 @@ pub enum OutputError {
     },
 }
 
+/// Version of the layout of `summary.json`: 2 added `schema_version` and `provenance`.
+pub const SUMMARY_SCHEMA_VERSION: u32 = 2;
+
 /// The content of `summary.json` (schema in the README).
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary<'a> {
+    /// [`SUMMARY_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// What produced it, on which machine.
+    pub provenance: provenance::Provenance,
     /// The MuJoCo library's version string.
     pub mujoco_version: String,
     /// The plant's MJCF path (or `builtin:models/two_link.xml`).
@@ -136,6 +144,11 @@ impl<'a> Summary<'a> {
     pub fn new(scenario: &'a Scenario, model: String, study: &'a Study) -> Self {
         let outcome = &study.outcome;
         Summary {
+            schema_version: SUMMARY_SCHEMA_VERSION,
+            provenance: provenance::Provenance::collect(
+                scenario.plant.model.as_deref(),
+                scenario.nominal.model.as_deref(),
+            ),
             mujoco_version: crate::mujoco::version_string(),
             model,
             scenario,

@@ -35,7 +35,6 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
-use sha2::{Digest, Sha256};
 
 use crate::experiment::{IterationStats, Status, Trace};
 use crate::mujoco::Model;
@@ -286,7 +285,7 @@ impl Sweep {
             .collect::<Result<Vec<Case>, SweepError>>()?;
         Ok(Sweep {
             file: path.to_path_buf(),
-            sha256: hex_sha256(&bytes),
+            sha256: crate::report::provenance::sha256_hex(&bytes),
             axes,
             columns,
             cases,
@@ -450,17 +449,6 @@ fn read_limited(path: &Path) -> std::io::Result<Vec<u8>> {
         )));
     }
     Ok(bytes)
-}
-
-/// SHA-256 of `bytes`, lower-case hex.
-pub fn hex_sha256(bytes: &[u8]) -> String {
-    use std::fmt::Write as _;
-    let digest = Sha256::digest(bytes);
-    let mut out = String::with_capacity(64);
-    for b in digest {
-        let _ = write!(out, "{b:02x}");
-    }
-    out
 }
 
 /// One task's share of a sweep: the cases with id ≡ `index` (mod `count`), as a Slurm array

@@ -23,6 +23,11 @@ pub struct BenchArgs {
     #[arg(long, value_name = "DIR", default_value = "results/bench")]
     out: PathBuf,
 
+    /// Measure a sweep instead: the whole of `sweep run` on 1 and 2 threads (cases per second)
+    /// and the per-case overhead beyond the runs themselves; writes nothing but temporary folders
+    #[arg(long, value_name = "SWEEP")]
+    sweep: Option<PathBuf>,
+
     #[command(flatten)]
     scenario: ScenarioArgs,
 }
@@ -34,6 +39,9 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
             args.repeat,
             bench::MAX_REPEAT
         )));
+    }
+    if let Some(sweep) = &args.sweep {
+        return crate::bench_sweep::bench_sweep(sweep, args.repeat);
     }
     let scenario = build_scenario(&args.scenario, None)?;
     let model =

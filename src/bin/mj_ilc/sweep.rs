@@ -119,13 +119,17 @@ fn partition(args: &RunArgs) -> Result<Partition, Failure> {
         }
         None => None,
     };
+    // Each with where it came from, for the message if it is out of range.
     let index = match args.index {
-        Some(i) => Some(i),
-        None => slurm_index.or(env_number("JOB_COMPLETION_INDEX")?),
+        Some(i) => Some((i, "--index".to_string())),
+        None => match slurm_index {
+            Some(i) => Some((i, "SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN".to_string())),
+            None => env_number("JOB_COMPLETION_INDEX")?.map(|i| (i, "JOB_COMPLETION_INDEX".into())),
+        },
     };
     let count = match args.count {
-        Some(n) => Some(n),
-        None => env_number("SLURM_ARRAY_TASK_COUNT")?,
+        Some(n) => Some((n, "--count")),
+        None => env_number("SLURM_ARRAY_TASK_COUNT")?.map(|n| (n, "SLURM_ARRAY_TASK_COUNT")),
     };
     match (index, count) {
         (None, None) => Ok(Partition::ALL),
@@ -137,10 +141,10 @@ fn partition(args: &RunArgs) -> Result<Partition, Failure> {
             "--count without --index: give this task's index (--index I, or run it as a Slurm \
              array task or Kubernetes indexed job)",
         )),
-        (Some(i), Some(n)) => Partition::new(i, n).map_err(|e| {
+        (Some((i, from_i)), Some((n, from_n))) => Partition::new(i, n).map_err(|_| {
             Failure::input(format!(
-                "--index {i} --count {n}: {e} (SLURM_ARRAY_TASK_ID is taken from \
-                 SLURM_ARRAY_TASK_MIN, so --array=1-3 is 3 tasks 0..2)"
+                "{from_i} = {i}, {from_n} = {n}: expected a count >= 1 and an index from 0 to \
+                 count − 1"
             ))
         }),
     }
@@ -176,9 +180,9 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
         )
     };
     outln!(
-        "sweep {}: {} cases; this task{share} has {}, {} already done, {} to run",
+        "sweep {}: {}; this task{share} has {}, {} already done, {} to run",
         args.sweep.display(),
-        sweep.cases.len(),
+        cases(sweep.cases.len()),
         owned.len(),
         owned.len() - todo.len(),
         todo.len()
@@ -213,9 +217,9 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
     let count = |s: CaseStatus| records.iter().filter(|r| r.status == s).count();
     if !records.is_empty() {
         outln!(
-            "ran {} cases in {elapsed:.2} s ({:.2} cases/s on {} threads): {} completed, {} \
+            "ran {} in {elapsed:.2} s ({:.2} cases/s on {} threads): {} completed, {} \
              diverging, {} diverged, {} failed",
-            records.len(),
+            cases(records.len()),
             records.len() as f64 / elapsed,
             rayon::current_num_threads(),
             count(CaseStatus::Completed),
@@ -229,6 +233,11 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
         args.out.display()
     );
     Ok(())
+}
+
+/// `n` cases, in words.
+fn cases(n: usize) -> String {
+    format!("{n} case{}", if n == 1 { "" } else { "s" })
 }
 
 /// Ids as ranges: `0-3, 7, 9-10`.
