@@ -404,6 +404,10 @@ fn bad_sweeps_are_refused_naming_the_input() {
         &["SLURM_ARRAY_TASK_ID", "whole number"],
     );
     bad(d, &["merge", "nowhere"], &[], &["nowhere", "plan.json"]);
+    // A folder holding anything else (a single run's result set, say) is not taken over.
+    std::fs::create_dir(d.join("run")).unwrap();
+    std::fs::write(d.join("run/summary.json"), "{}").unwrap();
+    bad(d, &["run", "ok.json", "--out", "run"], &[], &["run", "summary.json", "not a sweep"]);
 
     // Two sweep files into one folder, and one's case copied into the other's folder.
     write(

@@ -179,6 +179,15 @@ impl SweepDir {
             path: dir.to_path_buf(),
             source,
         };
+        if let Some(other) = foreign_entry(dir) {
+            return Err(OutputError::NotAResultSet {
+                path: dir.to_path_buf(),
+                reason: format!(
+                    "it holds {other}, and no {PLAN}: not a sweep's folder (choose a new or empty \
+                     --out)"
+                ),
+            });
+        }
         std::fs::create_dir_all(dir.join(CASES)).map_err(folder)?;
         let plan_path = dir.join(PLAN);
         let plan = Plan::of(sweep);
@@ -350,6 +359,20 @@ impl CaseStage {
             }
         }
     }
+}
+
+/// In a folder without `plan.json`, an entry that another task starting the same sweep would not
+/// have made (`cases/`, the plan's temporary file); `None` for a new or empty folder.
+fn foreign_entry(dir: &Path) -> Option<String> {
+    if dir.join(PLAN).exists() {
+        return None;
+    }
+    let entries = std::fs::read_dir(dir).ok()?;
+    entries.flatten().find_map(|e| {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let ours = name == CASES || name.starts_with(&format!(".{PLAN}."));
+        (!ours).then_some(name)
+    })
 }
 
 enum PlanError {

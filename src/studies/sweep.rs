@@ -45,9 +45,10 @@ use crate::study::{self, RunError, Study};
 /// The axis name that stands for `noise.seed`.
 pub const SEEDS: &str = "seeds";
 
-/// Most cases a sweep may have: far beyond any study on a cluster, it keeps a typo (an axis of
-/// a million values squared) from allocating without end.
-pub const MAX_CASES: usize = 1_000_000;
+/// Most cases a sweep may have: far beyond the thousands of a study on a cluster, it keeps a
+/// typo (three axes of a hundred values) from building millions of scenarios (about 1 kB each)
+/// before anything runs.
+pub const MAX_CASES: usize = 100_000;
 
 /// Largest sweep file read, bytes.
 pub const MAX_SWEEP_BYTES: u64 = 64 << 20;
