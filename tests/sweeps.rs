@@ -407,7 +407,12 @@ fn bad_sweeps_are_refused_naming_the_input() {
     // A folder holding anything else (a single run's result set, say) is not taken over.
     std::fs::create_dir(d.join("run")).unwrap();
     std::fs::write(d.join("run/summary.json"), "{}").unwrap();
-    bad(d, &["run", "ok.json", "--out", "run"], &[], &["run", "summary.json", "not a sweep"]);
+    bad(
+        d,
+        &["run", "ok.json", "--out", "run"],
+        &[],
+        &["run", "summary.json", "not a sweep"],
+    );
 
     // Two sweep files into one folder, and one's case copied into the other's folder.
     write(
@@ -430,4 +435,68 @@ fn bad_sweeps_are_refused_naming_the_input() {
         &[],
         &["a/cases/1/case.json", "another sweep file"],
     );
+}
+
+/// A disk that fills in the middle of a sweep: exit 1 naming the cause, and every case folder
+/// left is complete (a case is renamed into place whole), with no staging folder behind. Needs
+/// root (to mount a small tmpfs); without it the case is reported as not run.
+#[test]
+fn a_full_disk_leaves_only_complete_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let mnt = dir.path().join("small");
+    std::fs::create_dir(&mnt).unwrap();
+    let mounted = Command::new("mount")
+        .args([
+            "-t",
+            "tmpfs",
+            "-o",
+            "size=8m",
+            "tmpfs",
+            mnt.to_str().unwrap(),
+        ])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("a_full_disk_leaves_only_complete_cases: NOT RUN (mounting a tmpfs needs root)");
+        return;
+    }
+    let check = || {
+        let s = sweep_file(dir.path());
+        let o = sweep(
+            dir.path(),
+            &[
+                "run",
+                s.to_str().unwrap(),
+                "--out",
+                mnt.join("out").to_str().unwrap(),
+                "--plots",
+            ],
+            &[("RAYON_NUM_THREADS", "1")],
+        );
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains("No space left"), "{}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+        let mut complete = 0;
+        for e in std::fs::read_dir(mnt.join("out/cases")).unwrap().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            assert!(!name.starts_with('.'), "staging folder left: {name}");
+            let case: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(e.path().join("case.json")).unwrap())
+                    .unwrap();
+            assert_eq!(case["id"].to_string(), name);
+            common::summary(&e.path());
+            complete += 1;
+        }
+        assert!(
+            (1..12).contains(&complete),
+            "expected the disk to fill after some cases, not {complete}"
+        );
+        eprintln!("{complete} complete cases before the disk was full");
+    };
+    let result = std::panic::catch_unwind(check);
+    let _ = Command::new("umount").arg(&mnt).status();
+    if let Err(e) = result {
+        std::panic::resume_unwind(e);
+    }
 }
