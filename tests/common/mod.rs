@@ -1,6 +1,8 @@
 //! Helpers shared by the tests that run the real `mj_ilc` binary.
 #![allow(dead_code)]
 
+pub mod slurm;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
