@@ -56,6 +56,7 @@ fn mj_ilc(args: &[&str]) -> Output {
         .args(args)
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env_remove("SLURM_ARRAY_TASK_MIN")
         .env_remove("JOB_COMPLETION_INDEX")
         .env_remove("RUST_BACKTRACE")
         .output()
@@ -73,19 +74,25 @@ fn check(o: &Output, what: &str) {
     );
 }
 
-/// The case ids `sweep plan --json` lists.
+/// The case ids of `sweep plan --json`: 0..N, one per entry of its `case_values`.
 fn plan_ids(sweep: &Path) -> BTreeSet<String> {
     let o = mj_ilc(&["sweep", "plan", sweep.to_str().unwrap(), "--json"]);
     check(&o, "sweep plan");
     let plan: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("the plan is JSON");
-    let cases = plan["cases"].as_array().expect("the plan has cases");
-    cases
-        .iter()
-        .map(|c| c["id"].to_string().trim_matches('"').to_string())
-        .collect()
+    let n = plan["cases"].as_u64().expect("the plan's number of cases");
+    let values = plan["case_values"]
+        .as_array()
+        .expect("the plan's case values");
+    assert_eq!(
+        values.len() as u64,
+        n,
+        "plan: one entry of case_values per case"
+    );
+    (0..n).map(|i| i.to_string()).collect()
 }
 
-/// The one-machine reference: `sweep run` with no index, then `merge`; returns its folder.
+/// The one-machine reference: `sweep run` with no index into `out`, then `merge`; returns the
+/// time both took.
 fn one_machine(sweep: &Path, out: &Path) -> Duration {
     let start = Instant::now();
     let o = mj_ilc(&[
@@ -134,11 +141,23 @@ fn assert_same_table(engine: &str, reference: &Path, out: &Path, ids: &BTreeSet<
     );
     let want = csv_without_wall_time(reference);
     let got = csv_without_wall_time(out);
+    // Identical tables of failed cases would prove nothing: every case of this sweep completes
+    // (3 iterations of law (17) or Arimoto's law converge on all three plants).
+    let status = want[0]
+        .iter()
+        .position(|c| c == "status")
+        .expect("a status column");
+    for row in &want[1..] {
+        assert_eq!(row[status], "completed", "one machine: case {row:?}");
+    }
     // The rows are compared whole first, so that a difference names the case it is in.
     for (w, g) in want.iter().zip(&got) {
         assert_eq!(g, w, "{engine}: a row differs from the one-machine run");
     }
-    assert_eq!(got, want, "{engine}: sweep.csv differs from the one-machine run");
+    assert_eq!(
+        got, want,
+        "{engine}: sweep.csv differs from the one-machine run"
+    );
     let listed: Vec<&String> = got[1..].iter().map(|r| &r[0]).collect();
     assert_eq!(
         listed.len(),
@@ -148,7 +167,10 @@ fn assert_same_table(engine: &str, reference: &Path, out: &Path, ids: &BTreeSet<
         ids.len()
     );
     let listed: BTreeSet<String> = listed.into_iter().cloned().collect();
-    assert_eq!(&listed, ids, "{engine}: the cases in sweep.csv are not the plan's");
+    assert_eq!(
+        &listed, ids,
+        "{engine}: the cases in sweep.csv are not the plan's"
+    );
 }
 
 /// The sweep as a three-task Slurm array (`sbatch --wait --array=0-2`) on a cluster the test
@@ -249,7 +271,10 @@ fn a_slurm_array_merges_to_the_one_machine_table() {
 fn gnu_parallel_merges_to_the_one_machine_table() {
     if !slurm::on_path("parallel") {
         let reason = "GNU parallel is not installed (apt-get install parallel)";
-        assert!(std::env::var_os("CI").is_none(), "{reason}: .ci/run installs it");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "{reason}: .ci/run installs it"
+        );
         eprintln!("gnu_parallel_merges_to_the_one_machine_table: NOT RUN: {reason}");
         return;
     }
@@ -275,6 +300,7 @@ fn gnu_parallel_merges_to_the_one_machine_table() {
         .args((0..TASKS).map(|i| i.to_string()))
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env_remove("SLURM_ARRAY_TASK_MIN")
         .env_remove("JOB_COMPLETION_INDEX");
     let t = Instant::now();
     let o = slurm::run_with_timeout(c, dir.path(), ENGINE_TIMEOUT)
