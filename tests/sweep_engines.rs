@@ -269,7 +269,7 @@ fn a_slurm_array_merges_to_the_one_machine_table() {
 /// exiting 0.
 #[test]
 fn gnu_parallel_merges_to_the_one_machine_table() {
-    if !slurm::on_path("parallel") {
+    if !common::on_path("parallel") {
         let reason = "GNU parallel is not installed (apt-get install parallel)";
         assert!(
             std::env::var_os("CI").is_none(),
@@ -303,7 +303,7 @@ fn gnu_parallel_merges_to_the_one_machine_table() {
         .env_remove("SLURM_ARRAY_TASK_MIN")
         .env_remove("JOB_COMPLETION_INDEX");
     let t = Instant::now();
-    let o = slurm::run_with_timeout(c, dir.path(), ENGINE_TIMEOUT)
+    let o = common::run_with_timeout(c, dir.path(), ENGINE_TIMEOUT)
         .unwrap_or_else(|| panic!("parallel did not return in {ENGINE_TIMEOUT:?}"));
     let t_parallel = t.elapsed();
     check(&o, "parallel");

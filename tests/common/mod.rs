@@ -3,8 +3,11 @@
 
 pub mod slurm;
 
+use std::fs;
+use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// Runs `mj_ilc` with `args` in `cwd`.
 pub fn mj_ilc(cwd: &Path, args: &[&str]) -> Output {
@@ -88,4 +91,43 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p.to_str().unwrap().to_string()
+}
+
+/// Whether `program` is an executable file in a `PATH` folder.
+pub fn on_path(program: &str) -> bool {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    std::env::split_paths(&path).any(|d| {
+        fs::metadata(d.join(program))
+            .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+    })
+}
+
+/// Runs `cmd` with its stdout and stderr in files under `dir` (a pipe could fill and block it
+/// while this polls); `None` if it has not exited after `timeout`, then it is killed.
+pub fn run_with_timeout(mut cmd: Command, dir: &Path, timeout: Duration) -> Option<Output> {
+    let out = tempfile::NamedTempFile::new_in(dir).expect("stdout file");
+    let err = tempfile::NamedTempFile::new_in(dir).expect("stderr file");
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(out.reopen().expect("stdout file"))
+        .stderr(err.reopen().expect("stderr file"))
+        .spawn()
+        .expect("the command starts");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if start.elapsed() > timeout {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    Some(Output {
+        status,
+        stdout: fs::read(out.path()).unwrap_or_default(),
+        stderr: fs::read(err.path()).unwrap_or_default(),
+    })
 }

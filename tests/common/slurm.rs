@@ -24,6 +24,8 @@ use std::time::{Duration, Instant};
 
 use rustix::process::{kill_process, Pid, Signal};
 
+use super::{on_path, run_with_timeout};
+
 /// The programs the cluster needs: the daemons, the key generator and the clients it calls.
 const PROGRAMS: [&str; 8] = [
     "munged",
@@ -67,20 +69,10 @@ pub fn unavailable() -> Option<String> {
     Some(reason)
 }
 
-/// Whether `program` is an executable file in a `PATH` folder.
-pub fn on_path(program: &str) -> bool {
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    std::env::split_paths(&path).any(|d| {
-        fs::metadata(d.join(program))
-            .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
-    })
-}
-
-/// One daemon: its process and the file its stdout and stderr go to.
+/// One daemon: its name and its process (its stdout and stderr go to `log/<name>.out`).
 struct Daemon {
     name: &'static str,
     child: Child,
-    output: PathBuf,
 }
 
 /// A running single-node cluster; see the module docs.
@@ -90,7 +82,6 @@ pub struct Cluster {
     conf: PathBuf,
     /// The working folder of every job (`sbatch --chdir`) and where `%A_%a.out` go.
     jobs: PathBuf,
-    host: String,
     stopped: bool,
     /// Dropped last, after `Drop` has stopped the daemons: the whole folder goes with it.
     dir: tempfile::TempDir,
@@ -147,7 +138,6 @@ impl Cluster {
             daemons: Vec::new(),
             conf,
             jobs,
-            host,
             stopped: false,
             dir,
         };
@@ -197,16 +187,6 @@ impl Cluster {
         &self.conf
     }
 
-    /// The node's name (`hostname -s`).
-    pub fn host(&self) -> &str {
-        &self.host
-    }
-
-    /// The jobs' working folder, where their `slurm-<array job>_<task>.out` files go.
-    pub fn jobs_dir(&self) -> &Path {
-        &self.jobs
-    }
-
     /// Runs `sbatch --wait` with `args` on `script` (the job's folder and output files set) and
     /// returns its output: sbatch's exit code is the highest of the tasks'.
     ///
@@ -233,9 +213,10 @@ impl Cluster {
         }
     }
 
-    /// Every daemon's and job's output so far, for a failure message.
+    /// slurm.conf and the end of every daemon's and job's output and log so far, for a failure
+    /// message.
     pub fn diagnostics(&self) -> String {
-        let mut files: Vec<PathBuf> = self.daemons.iter().map(|d| d.output.clone()).collect();
+        let mut files: Vec<PathBuf> = Vec::new();
         for folder in ["log", "jobs"] {
             if let Ok(entries) = fs::read_dir(self.dir.path().join(folder)) {
                 let mut more: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
@@ -292,11 +273,7 @@ impl Cluster {
         let child = cmd
             .spawn()
             .unwrap_or_else(|e| panic!("{name} does not start: {e}"));
-        self.daemons.push(Daemon {
-            name,
-            child,
-            output,
-        });
+        self.daemons.push(Daemon { name, child });
     }
 
     /// Polls `ready` every 100 ms until it holds; panics if a daemon exits or [`START_TIMEOUT`]
@@ -506,36 +483,6 @@ fn terminate(child: &mut Child) -> bool {
     let _ = child.kill();
     let _ = child.wait();
     false
-}
-
-/// Runs `cmd` with its stdout and stderr in files under `dir` (a pipe could fill and block it
-/// while this polls); `None` if it has not exited after `timeout`, then it is killed.
-pub fn run_with_timeout(mut cmd: Command, dir: &Path, timeout: Duration) -> Option<Output> {
-    let out = tempfile::NamedTempFile::new_in(dir).expect("stdout file");
-    let err = tempfile::NamedTempFile::new_in(dir).expect("stderr file");
-    let mut child = cmd
-        .stdin(Stdio::null())
-        .stdout(out.reopen().expect("stdout file"))
-        .stderr(err.reopen().expect("stderr file"))
-        .spawn()
-        .expect("the command starts");
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("wait") {
-            break status;
-        }
-        if start.elapsed() > timeout {
-            let _ = child.kill();
-            let _ = child.wait();
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    Some(Output {
-        status,
-        stdout: fs::read(out.path()).unwrap_or_default(),
-        stderr: fs::read(err.path()).unwrap_or_default(),
-    })
 }
 
 /// Every process other than this one whose working folder, command line or an open file lies
