@@ -27,8 +27,17 @@ const ENGINE_TIMEOUT: Duration = Duration::from_secs(300);
 /// The plants of the sweep, copied next to the sweep file (which names them relative to itself).
 const PLANTS: [&str; 3] = ["payload.xml", "mass_plus20.xml", "damping.xml"];
 
-/// Writes `dir/sweep.json`: 2 η × 3 plants × 2 laws = 12 cases of 3 iterations of 0.5 s.
+/// Writes `dir/sweep.json`: 2 η × 3 plants × 2 laws = 12 cases of 3 iterations of 0.5 s. With
+/// `MJ_ILC_ENGINE_SWEEP` set, that sweep file instead (for a whole study through the engines,
+/// e.g. `MJ_ILC_ENGINE_SWEEP=models/sweeps/gains_plants_laws.json cargo test --release --test
+/// sweep_engines -- --nocapture`, as the README's figures were obtained).
 fn write_sweep(dir: &Path) -> PathBuf {
+    if let Some(file) = std::env::var_os("MJ_ILC_ENGINE_SWEEP") {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        return path
+            .canonicalize()
+            .unwrap_or_else(|e| panic!("MJ_ILC_ENGINE_SWEEP {}: {e}", path.display()));
+    }
     let plants = dir.join("plants");
     fs::create_dir(&plants).unwrap();
     let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/plants");
