@@ -87,7 +87,8 @@ pub enum OutputError {
     },
 }
 
-/// Version of the layout of `summary.json`: 2 added `schema_version` and `provenance`.
+/// Version of the layout of `summary.json`: 2 added `schema_version` and `provenance`, and
+/// `null` entries in `dhat_error` (iterations the d̂ check skipped).
 pub const SUMMARY_SCHEMA_VERSION: u32 = 2;
 
 /// The content of `summary.json` (schema in the README).

@@ -8,13 +8,13 @@ use rayon::prelude::*;
 
 use mj_ilc::report::sweep::SweepDir;
 use mj_ilc::studies::sweep::{Models, Partition, Sweep};
-use mj_ilc::study::{self, DhatCheck};
 
 use crate::Failure;
 
 /// The whole of `sweep run` into a fresh folder on a pool of `threads`: the sweep file read, the
-/// models loaded, every case run and written. Returns the wall time, s.
-fn timed_sweep(path: &Path, threads: usize) -> Result<f64, Failure> {
+/// models loaded, every case run and written. Returns the wall time and the time the cases spent
+/// in their runs (the loop and the d̂ check, as each case records it), s.
+fn timed_sweep(path: &Path, threads: usize) -> Result<[f64; 2], Failure> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -26,69 +26,63 @@ fn timed_sweep(path: &Path, threads: usize) -> Result<f64, Failure> {
         let dir = SweepDir::open(out.path(), &sweep).map_err(Failure::output)?;
         let cases: Vec<_> = sweep.owned(Partition::ALL).collect();
         let models = Models::load(cases.iter().copied());
-        cases
+        let records = cases
             .par_iter()
-            .try_for_each(|c| dir.run_case(c, &models, false).map(|_| ()))
+            .map(|c| dir.run_case(c, &models, false))
+            .collect::<Result<Vec<_>, _>>()
             .map_err(Failure::output)?;
-        Ok(started.elapsed().as_secs_f64())
+        let wall = started.elapsed().as_secs_f64();
+        Ok([wall, records.iter().map(|r| r.simulation_time_s).sum()])
     })
 }
 
-/// The cases' runs alone, one after another on this thread, with their models loaded: s.
-fn runs_alone(sweep: &Sweep, models: &Models) -> Result<f64, Failure> {
-    let started = Instant::now();
-    for case in &sweep.cases {
-        if let Ok(model) = models.get(&case.scenario) {
-            // With the d̂ check `sweep run` makes (`studies::sweep::run_case`).
-            study::run(&case.scenario, model, DhatCheck::default(), &mut |_, _| {})
-                .map_err(Failure::input)?;
-        }
-    }
-    Ok(started.elapsed().as_secs_f64())
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+/// The fastest and the median of `v`.
+fn fastest_and_median(mut v: Vec<[f64; 2]>) -> ([f64; 2], f64) {
+    v.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    (v[0], v[v.len() / 2][0])
 }
 
 pub fn bench_sweep(path: &Path, repeat: usize) -> Result<(), Failure> {
     let sweep = Sweep::from_file(path).map_err(Failure::input)?;
-    let models = Models::load(&sweep.cases);
     let n = sweep.cases.len();
     let steps: usize = sweep
         .cases
         .iter()
         .map(|c| c.scenario.iterations * c.scenario.steps())
         .sum();
-    let (mut one, mut two, mut alone) = (Vec::new(), Vec::new(), Vec::new());
-    // Interleaved, so a change of the machine's load falls on all three alike.
+    let (mut one, mut two) = (Vec::new(), Vec::new());
+    // Interleaved, so a change of the machine's load falls on both alike.
     for _ in 0..repeat {
         one.push(timed_sweep(path, 1)?);
-        alone.push(runs_alone(&sweep, &models)?);
         two.push(timed_sweep(path, 2)?);
     }
-    let (one, two, alone) = (median(one), median(two), median(alone));
+    let ([one, runs], one_median) = fastest_and_median(one);
+    let ([two, _], two_median) = fastest_and_median(two);
     outln!(
-        "sweep {}: {n} cases, {steps} steps in all, median of {repeat}:",
+        "sweep {}: {n} cases, {steps} steps in all; fastest of {repeat} (median):",
         path.display()
     );
     outln!(
-        "  1 thread                                   {one:>8.3} s  {:>7.3} cases/s",
+        "  1 thread   {one:>8.3} s ({one_median:.3} s)  {:>7.3} cases/s",
         n as f64 / one
     );
     outln!(
-        "  2 threads                                  {two:>8.3} s  {:>7.3} cases/s  \
-         speed-up {:.3}×",
+        "  2 threads  {two:>8.3} s ({two_median:.3} s)  {:>7.3} cases/s  speed-up {:.3}× \
+         ({:.3}× from the medians)",
         n as f64 / two,
-        one / two
+        one / two,
+        one_median / two_median
     );
-    let overhead = (one - alone) / n as f64;
+    // Everything of the 1-thread sweep that is not a case's run: reading the sweep file and
+    // building its cases, loading the models, the folders, summary.json and case.json.
+    let overhead = (one - runs) / n as f64;
     outln!(
-        "  the cases' runs alone (models loaded)      {alone:>8.3} s  per-case overhead \
-         {:.2} ms = {:.2} % of a case (sweep file, model loads, folders, summary.json, case.json)",
+        "  per-case overhead on 1 thread: {:.2} ms = {:.2} % of a case's run ({:.3} s of \
+         {one:.3} s is the cases' runs; the rest is the sweep file, model loads, folders, \
+         summary.json and case.json)",
         overhead * 1e3,
-        100.0 * overhead / (alone / n as f64)
+        100.0 * overhead / (runs / n as f64),
+        runs
     );
     Ok(())
 }
