@@ -241,16 +241,19 @@ fn plan_numbers_cases_in_the_documented_order() {
     );
 }
 
-/// A case whose plant file is missing fails alone: recorded with its error and exit status, the
-/// other cases run, the sweep exits 0, the merge lists it.
+/// A case whose plant file is missing fails alone, and one whose η diverges is recorded as such:
+/// each with its error and exit status, the other cases run, the sweep exits 0, the merge lists
+/// them.
 #[test]
 fn a_failed_case_does_not_stop_the_sweep() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.json");
+    // η = 1000 blows the paper's run up in its fourth iteration (README, Findings).
     std::fs::write(
         &path,
         r#"{"base": {"iterations": 2, "trajectory": {"duration": 0.5}},
-            "axes": {"plant.model": ["missing.xml", null]}}"#,
+            "axes": {"plant.model": ["missing.xml", null]},
+            "cases": [{"gains.eta": 1000, "iterations": 6}]}"#,
     )
     .unwrap();
     let o = sweep(dir.path(), &["run", "s.json", "--out", "out"], &[]);
@@ -274,6 +277,28 @@ fn a_failed_case_does_not_stop_the_sweep() {
     .unwrap();
     assert_eq!(ran["status"], "completed");
     assert!(ran["final_rms_error"].as_f64().unwrap() > 0.0);
+    let blown: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/cases/2/case.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(blown["status"], "diverged", "{blown}");
+    assert_eq!(blown["exit_status"], 3);
+    assert!(
+        blown["final_rms_error"].is_null(),
+        "a diverged run has no final error"
+    );
+    assert!(
+        blown["error"]
+            .as_str()
+            .unwrap()
+            .contains("diverged in iteration"),
+        "{blown}"
+    );
+    assert!(
+        stdout(&o).contains("diverged or diverging (1): 2"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 /// Every summary.json says what produced it: the program, MuJoCo, the model file's SHA-256 and
