@@ -607,25 +607,34 @@ fn excerpt(text: String) -> String {
     }
 }
 
-/// The text of the scenario file at `path`: a regular file (not a FIFO or a device, which could
-/// block or never end) of at most [`MAX_SCENARIO_BYTES`].
-fn read_limited(path: &Path) -> std::io::Result<String> {
+/// The bytes of the file at `path`: a regular file (not a FIFO or a device, which could block or
+/// never end) of at most `max_bytes`; a larger one is an error saying it is the most `what` may
+/// be.
+pub(crate) fn read_bounded(path: &Path, max_bytes: u64, what: &str) -> std::io::Result<Vec<u8>> {
     use std::io::Read;
     let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         return Err(std::io::Error::other("not a regular file"));
     }
-    let mut text = String::new();
+    let mut bytes = Vec::new();
     std::fs::File::open(path)?
-        .take(MAX_SCENARIO_BYTES + 1)
-        .read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_SCENARIO_BYTES {
+        .take(max_bytes + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
         return Err(std::io::Error::other(format!(
-            "larger than {} GiB, the most a scenario or summary file may be",
-            MAX_SCENARIO_BYTES >> 30
+            "larger than {}, the most {what} may be",
+            crate::text::bytes(max_bytes)
         )));
     }
-    Ok(text)
+    Ok(bytes)
+}
+
+/// The text of the scenario file at `path` (see [`read_bounded`]), at most
+/// [`MAX_SCENARIO_BYTES`].
+fn read_limited(path: &Path) -> std::io::Result<String> {
+    let bytes = read_bounded(path, MAX_SCENARIO_BYTES, "a scenario or summary file")?;
+    String::from_utf8(bytes)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()))
 }
 
 fn read_json_file(path: &Path) -> Result<ValidScenario, ScenarioError> {

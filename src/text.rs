@@ -1,4 +1,4 @@
-//! Numbers in messages, in short form: `1e308`, not 309 digits; `1e-300`, not 300 decimals.
+//! Numbers (and sizes) in messages, in short form: `1e308`, not 309 digits; `1e-300`, not 300 decimals.
 
 /// `v` as the shortest text that reads back to it: plain decimal between 1e-4 and 1e15 in
 /// magnitude (and for 0), scientific notation beyond; `inf`, `-inf`, `NaN` as Rust writes them.
@@ -8,6 +8,16 @@ pub fn number(v: f64) -> String {
         v.to_string()
     } else {
         format!("{v:e}")
+    }
+}
+
+/// A size in bytes as people write it: `1 GiB`, `64 MiB`, `512 KiB`, or `100 bytes`.
+pub fn bytes(n: u64) -> String {
+    match n {
+        n if n >= 1 << 30 && n.is_multiple_of(1 << 30) => format!("{} GiB", n >> 30),
+        n if n >= 1 << 20 && n.is_multiple_of(1 << 20) => format!("{} MiB", n >> 20),
+        n if n >= 1 << 10 && n.is_multiple_of(1 << 10) => format!("{} KiB", n >> 10),
+        n => format!("{n} bytes"),
     }
 }
 

@@ -88,36 +88,16 @@ fn a_failed_write_leaves_the_previous_set() {
 #[test]
 fn a_full_disk_leaves_the_previous_set() {
     let dir = tempfile::tempdir().unwrap();
-    let mnt = dir.path().join("small");
-    std::fs::create_dir(&mnt).unwrap();
-    let mounted = Command::new("mount")
-        .args([
-            "-t",
-            "tmpfs",
-            "-o",
-            "size=6m",
-            "tmpfs",
-            mnt.to_str().unwrap(),
-        ])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !mounted {
-        eprintln!("a_full_disk_leaves_the_previous_set: NOT RUN (mounting a tmpfs needs root)");
-        return;
-    }
-    let check = || {
-        let before = complete_run(&mnt, &["--iterations", "1"]);
+    let ran = common::on_small_tmpfs(dir.path(), "6m", |mnt| {
+        let before = complete_run(mnt, &["--iterations", "1"]);
         let out = mnt.join("out");
-        let o = mj_ilc(&mnt, &["--iterations", "2", "--out", out.to_str().unwrap()]);
+        let o = mj_ilc(mnt, &["--iterations", "2", "--out", out.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
         assert!(stderr(&o).contains("No space left"), "{}", stderr(&o));
         assert_eq!(verify(&out).unwrap(), before);
-    };
-    let result = std::panic::catch_unwind(check);
-    let _ = Command::new("umount").arg(&mnt).status();
-    if let Err(e) = result {
-        std::panic::resume_unwind(e);
+    });
+    if !ran {
+        eprintln!("a_full_disk_leaves_the_previous_set: NOT RUN (mounting a tmpfs needs root)");
     }
 }
 

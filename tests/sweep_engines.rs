@@ -116,6 +116,23 @@ fn one_machine(sweep: &Path, out: &Path) -> Duration {
     start.elapsed()
 }
 
+/// A fresh folder with the sweep file, its plan's ids, and the one-machine reference run in
+/// `one/` (with the time it took).
+fn reference_run() -> (
+    tempfile::TempDir,
+    PathBuf,
+    BTreeSet<String>,
+    PathBuf,
+    Duration,
+) {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(dir.path());
+    let ids = plan_ids(&sweep);
+    let reference = dir.path().join("one");
+    let t_one = one_machine(&sweep, &reference);
+    (dir, sweep, ids, reference, t_one)
+}
+
 /// `sweep merge out`, which exits 0 only when no case is missing.
 fn merge(out: &Path) {
     let o = mj_ilc(&["sweep", "merge", out.to_str().unwrap()]);
@@ -191,11 +208,7 @@ fn a_slurm_array_merges_to_the_one_machine_table() {
         eprintln!("a_slurm_array_merges_to_the_one_machine_table: NOT RUN: {reason}");
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let sweep = write_sweep(dir.path());
-    let ids = plan_ids(&sweep);
-    let reference = dir.path().join("one");
-    let t_one = one_machine(&sweep, &reference);
+    let (dir, sweep, ids, reference, t_one) = reference_run();
 
     let t = Instant::now();
     let mut cluster = Cluster::start();
@@ -287,11 +300,7 @@ fn gnu_parallel_merges_to_the_one_machine_table() {
         eprintln!("gnu_parallel_merges_to_the_one_machine_table: NOT RUN: {reason}");
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let sweep = write_sweep(dir.path());
-    let ids = plan_ids(&sweep);
-    let reference = dir.path().join("one");
-    let t_one = one_machine(&sweep, &reference);
+    let (dir, sweep, ids, reference, t_one) = reference_run();
 
     let out = dir.path().join("parallel");
     let joblog = dir.path().join("joblog");

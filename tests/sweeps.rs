@@ -468,26 +468,8 @@ fn bad_sweeps_are_refused_naming_the_input() {
 #[test]
 fn a_full_disk_leaves_only_complete_cases() {
     let dir = tempfile::tempdir().unwrap();
-    let mnt = dir.path().join("small");
-    std::fs::create_dir(&mnt).unwrap();
-    let mounted = Command::new("mount")
-        .args([
-            "-t",
-            "tmpfs",
-            "-o",
-            "size=8m",
-            "tmpfs",
-            mnt.to_str().unwrap(),
-        ])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !mounted {
-        eprintln!("a_full_disk_leaves_only_complete_cases: NOT RUN (mounting a tmpfs needs root)");
-        return;
-    }
-    let check = || {
-        let s = sweep_file(dir.path());
+    let s = sweep_file(dir.path());
+    let ran = common::on_small_tmpfs(dir.path(), "8m", |mnt| {
         let o = sweep(
             dir.path(),
             &[
@@ -518,10 +500,8 @@ fn a_full_disk_leaves_only_complete_cases() {
             "expected the disk to fill after some cases, not {complete}"
         );
         eprintln!("{complete} complete cases before the disk was full");
-    };
-    let result = std::panic::catch_unwind(check);
-    let _ = Command::new("umount").arg(&mnt).status();
-    if let Err(e) = result {
-        std::panic::resume_unwind(e);
+    });
+    if !ran {
+        eprintln!("a_full_disk_leaves_only_complete_cases: NOT RUN (mounting a tmpfs needs root)");
     }
 }

@@ -207,10 +207,13 @@ impl Sweep {
     /// scenario does not have; an empty axis; no cases; a case that is not a valid scenario
     /// (named by its id and values).
     pub fn from_file(path: &Path) -> Result<Sweep, SweepError> {
-        let bytes = read_limited(path).map_err(|source| SweepError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let bytes =
+            scenario::read_bounded(path, MAX_SWEEP_BYTES, "a sweep file").map_err(|source| {
+                SweepError::Read {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
         let parse = |key: String, message: String| SweepError::Parse {
             path: path.to_path_buf(),
             key,
@@ -431,25 +434,6 @@ fn set_path(doc: &mut Value, key: &str, value: Value) -> Result<(), String> {
             .or_insert(Value::Object(Map::new()));
     }
     Ok(())
-}
-
-fn read_limited(path: &Path) -> std::io::Result<Vec<u8>> {
-    use std::io::Read;
-    let meta = std::fs::metadata(path)?;
-    if !meta.is_file() {
-        return Err(std::io::Error::other("not a regular file"));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(MAX_SWEEP_BYTES + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_SWEEP_BYTES {
-        return Err(std::io::Error::other(format!(
-            "larger than {} MiB, the most a sweep file may be",
-            MAX_SWEEP_BYTES >> 20
-        )));
-    }
-    Ok(bytes)
 }
 
 /// One task's share of a sweep: the cases with id ≡ `index` (mod `count`), as a Slurm array

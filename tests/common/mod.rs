@@ -131,3 +131,26 @@ pub fn run_with_timeout(mut cmd: Command, dir: &Path, timeout: Duration) -> Opti
         stderr: fs::read(err.path()).unwrap_or_default(),
     })
 }
+
+/// Mounts a tmpfs of `size` (e.g. `"6m"`) at a new folder `small` in `dir`, runs `check` on it
+/// and unmounts it, also when `check` panics. Returns `false`, having run nothing, where the
+/// mount fails (it needs root).
+pub fn on_small_tmpfs(dir: &Path, size: &str, check: impl FnOnce(&Path)) -> bool {
+    let mnt = dir.join("small");
+    std::fs::create_dir(&mnt).unwrap();
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+        .arg(&mnt)
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        return false;
+    }
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&mnt)));
+    let _ = Command::new("umount").arg(&mnt).status();
+    if let Err(e) = result {
+        std::panic::resume_unwind(e);
+    }
+    true
+}
