@@ -17,11 +17,16 @@ fn dev_full() -> File {
 
 /// stdout on a full device (`> /dev/full`) panicked in `println!` (exit 101) in the run and in
 /// `conditions --json`, `robustness`, `compare`, `eta-limit`: now the files are written, and the
-/// command exits 1 saying stdout could not be written.
+/// command exits 1 saying stdout could not be written (`sweep plan` and `sweep run` likewise).
 #[test]
 fn stdout_on_a_full_device_is_an_error_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [&[&str]; 5] = [
+    std::fs::write(
+        dir.path().join("s.json"),
+        r#"{"base": {"iterations": 1, "trajectory": {"duration": 0.1}}, "axes": {"gains.eta": [1, 2]}}"#,
+    )
+    .unwrap();
+    let cases: [&[&str]; 7] = [
         &["--iterations", "1"],
         &[
             "robustness",
@@ -34,11 +39,13 @@ fn stdout_on_a_full_device_is_an_error_not_a_panic() {
         &["compare", "--iterations", "1", "--no-plots"],
         &QUICK_ETA_LIMIT[..],
         &["conditions", "--json"],
+        &["sweep", "plan", "s.json"],
+        &["sweep", "run", "s.json", "--out", "sweep"],
     ];
     for (i, args) in cases.iter().enumerate() {
         let out = dir.path().join(format!("out{i}"));
         let mut a = args.to_vec();
-        let writes = args[0] != "conditions";
+        let writes = !matches!(args[0], "conditions" | "sweep");
         if writes {
             a.extend(["--out", out.to_str().unwrap()]);
         }
@@ -55,6 +62,15 @@ fn stdout_on_a_full_device_is_an_error_not_a_panic() {
         if writes {
             verify(&out).unwrap_or_else(|e| panic!("{args:?}: {e}"));
         }
+    }
+    // The sweep's cases were written all the same.
+    for id in ["0", "1"] {
+        assert!(dir
+            .path()
+            .join("sweep/cases")
+            .join(id)
+            .join("case.json")
+            .is_file());
     }
 }
 
