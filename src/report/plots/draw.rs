@@ -97,9 +97,12 @@ where
         }
         let (lo, hi) = y_range(panel);
         if panel.log_y {
-            let mut chart = builder
-                .build_cartesian_2d(x.0..x.1, (lo..hi).log_scale())
-                .map_err(e)?;
+            let (bold, light) = log_key_points(lo, hi);
+            let y = (lo..hi)
+                .log_scale()
+                .with_key_points(bold)
+                .with_light_points(light);
+            let mut chart = builder.build_cartesian_2d(x.0..x.1, y).map_err(e)?;
             draw_panel(&mut chart, figure, panel, joins, |p| p.1 > 0.0).map_err(e)?;
         } else {
             let mut chart = builder.build_cartesian_2d(x.0..x.1, lo..hi).map_err(e)?;
@@ -254,6 +257,38 @@ fn extent(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// A tick label: plain decimals in [0.01, 10⁴), otherwise scientific with at most 3 digits; a
 /// value within 10⁻⁹ of the axis `span` from zero is rounding noise and shown as 0.
+/// The labelled (bold) and the light key points of a log axis over `lo..hi`: over two decades or
+/// more, the powers of ten are labelled and 2…9 times them are light lines; over less, 1, 2 and 5
+/// times a power of ten are labelled. (plotters' own key points labelled every light line, so
+/// "9e-3" overlapped "0.01".)
+fn log_key_points(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return (bold, light);
+    }
+    let decades = hi.log10() - lo.log10();
+    let labelled: &[f64] = if decades >= 2.0 {
+        &[1.0]
+    } else {
+        &[1.0, 2.0, 5.0]
+    };
+    for e in (lo.log10().floor() as i32)..=(hi.log10().ceil() as i32) {
+        for m in 1..10 {
+            // Written as m·10^e from the decimal text, so 1e-3 is exactly the literal 1e-3.
+            let v: f64 = format!("{m}e{e}").parse().unwrap_or(f64::NAN);
+            if !(lo..=hi).contains(&v) {
+                continue;
+            }
+            if labelled.contains(&f64::from(m)) {
+                bold.push(v);
+            } else {
+                light.push(v);
+            }
+        }
+    }
+    (bold, light)
+}
+
 fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
     if a <= 1e-9 * span || a == 0.0 {
@@ -284,6 +319,18 @@ mod tests {
         assert_eq!(tick(1.5e-4, 1e-3), "1.5e-4");
         assert_eq!(tick(1e-3, 0.0), "1e-3");
         assert_eq!(tick(2.5e5, 1e6), "2.5e5");
+    }
+
+    /// Regression: every key point of a log axis was labelled, so "0.01" and "9e-3" overlapped.
+    #[test]
+    fn log_axes_label_decades() {
+        let (bold, light) = log_key_points(4e-4, 6e-2);
+        assert_eq!(bold, [1e-3, 1e-2]);
+        assert_eq!(light.len(), 6 + 8 + 5, "4e-4..9e-4, 2e-3..9e-3, 2e-2..6e-2");
+        // Within less than two decades, 1, 2 and 5 times a power of ten.
+        let (bold, _) = log_key_points(7e-4, 3e-2);
+        assert_eq!(bold, [1e-3, 2e-3, 5e-3, 1e-2, 2e-2]);
+        assert_eq!(log_key_points(0.0, 1.0), (vec![], vec![]));
     }
 
     #[test]
