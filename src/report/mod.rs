@@ -10,6 +10,7 @@ mod run_files;
 pub mod sweep;
 pub mod tables;
 pub mod trace_csv;
+pub mod video;
 
 pub use result_set::ResultSet;
 pub use run_files::{OutputOptions, RunFiles};
