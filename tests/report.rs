@@ -212,6 +212,12 @@ fn a_diverged_run_still_writes_its_traces_and_figures() {
 
 /// Debian's Chromium, headless, with the flags this machine's closed network needs.
 fn chromium_dump_dom(page: &Path) -> (String, String) {
+    chromium(page, &["--dump-dom"])
+}
+
+/// Chromium on `page` with `extra` flags (`--dump-dom`, `--screenshot=...`, `--window-size=...`);
+/// returns stdout and stderr.
+fn chromium(page: &Path, extra: &[&str]) -> (String, String) {
     let exe = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
         .into_iter()
         .find(|p| Path::new(p).exists())
@@ -232,7 +238,7 @@ fn chromium_dump_dom(page: &Path) -> (String, String) {
             "--virtual-time-budget=5000",
         ])
         .arg(format!("--user-data-dir={}", profile.path().display()))
-        .arg("--dump-dom")
+        .args(extra)
         .arg(format!("file://{}", page.display()))
         .output()
         .expect("Chromium starts");
@@ -280,6 +286,48 @@ fn report_page_loads_in_chromium_with_every_figure() {
         "the check did not see the missing figure"
     );
     assert!(dom.contains("Figures not found: torque.png"));
+}
+
+/// The page as a person reads it, at a laptop's 1280 px and a narrow 800 px window: nothing
+/// scrolls sideways (the page's scroll width is the window's), no two figures, cards or tables
+/// overlap (the page's own check, read back from the DOM), the key figures come before the
+/// figures and the convergence first among them, and a screenshot of each width is taken.
+#[test]
+fn report_page_layout_at_two_widths() {
+    let (_tmp, out) = run_into(&["--iterations", "3"]);
+    let page = out.join("index.html").canonicalize().unwrap();
+    for width in [1280, 800] {
+        let size = format!("--window-size={width},3000");
+        let (dom, _) = chromium(&page, &[&size, "--dump-dom"]);
+        let attr = |name: &str| {
+            dom.split(&format!("{name}=\""))
+                .nth(1)
+                .and_then(|s| s.split('"').next())
+                .unwrap_or_else(|| panic!("{width} px: no {name} on <body>"))
+                .to_string()
+        };
+        let layout = attr("data-layout");
+        let (scroll, window) = layout.split_once('/').unwrap();
+        assert_eq!(
+            scroll, window,
+            "{width} px: the page scrolls sideways ({layout})"
+        );
+        assert!(
+            window.parse::<u32>().unwrap() <= width,
+            "{width} px: window {window}"
+        );
+        assert_eq!(attr("data-overlaps"), "0", "{width} px: overlapping boxes");
+        let at = |needle: &str| {
+            dom.find(needle)
+                .unwrap_or_else(|| panic!("{needle} absent"))
+        };
+        assert!(at("class=\"cards\"") < at("convergence.png"));
+        assert!(at("convergence.png") < at("fig5_e1_k1.png"));
+        assert!(at("fig5_e1_k1.png") < at("fig1_q1_k1.png"));
+        let shot = out.join(format!("layout_{width}.png"));
+        chromium(&page, &[&size, &format!("--screenshot={}", shot.display())]);
+        assert_eq!(png_size(&shot).0, width, "screenshot width");
+    }
 }
 
 /// With stdout not a terminal (as here and in CI) nothing but the table goes out: no bar, no

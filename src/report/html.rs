@@ -3,7 +3,10 @@
 //! and no network: open it from the file system.
 //!
 //! A short script checks, once the page has loaded, that every figure was found and decoded, and
-//! says so at the top of the page (and in `data-figures` on `<body>`, for automated checks).
+//! says so at the top of the page (and in `data-figures` on `<body>`, for automated checks); it
+//! also records the page's layout for the checks: `data-layout` (the page's scroll width over
+//! the window's, equal when nothing scrolls sideways) and `data-overlaps` (how many pairs of
+//! figures, cards and tables overlap).
 
 use std::fmt::Write as _;
 
@@ -34,19 +37,32 @@ pub(crate) struct Page<'a> {
     pub traces: &'a [String],
 }
 
-const STYLE: &str = "body{font-family:sans-serif;margin:1.5em auto;max-width:1040px;color:#222}\
-h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #ccc}\
+const STYLE: &str = "body{font-family:sans-serif;margin:1.5em auto;max-width:1240px;padding:0 1em;\
+color:#222}h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #ccc}\
 table{border-collapse:collapse;font-size:.9em}td,th{padding:2px 10px;text-align:right;\
 border-bottom:1px solid #eee}th{background:#f4f4f4}td.l,th.l{text-align:left}\
-figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555}\
-pre{background:#f7f7f7;padding:.8em;overflow-x:auto;font-size:.85em}\
-.ok{color:#070}.bad{color:#b00;font-weight:bold}";
+figure{margin:0}img{max-width:100%;height:auto;border:1px solid #ddd}\
+figcaption{font-size:.9em;color:#555}pre{background:#f7f7f7;padding:.8em;overflow-x:auto;\
+font-size:.85em}.ok{color:#070}.bad{color:#b00;font-weight:bold}\
+.status{font-size:1.1em}.cards{display:flex;flex-wrap:wrap;gap:.8em;margin:1em 0}\
+.card{border:1px solid #ddd;border-radius:6px;padding:.5em .9em;min-width:10em}\
+.card b{display:block;font-size:1.25em}.card span{font-size:.85em;color:#555}\
+.grid{display:grid;grid-template-columns:repeat(auto-fit,minmax(min(100%,520px),1fr));gap:1.2em}\
+.wide{overflow-x:auto}";
 
 const CHECK_SCRIPT: &str = "window.addEventListener('load',function(){\
 var imgs=document.querySelectorAll('img'),ok=0,missing=[];\
 imgs.forEach(function(i){if(i.complete&&i.naturalWidth>0){ok++}else{missing.push(i.getAttribute('src'))}});\
 var s=document.getElementById('figure-check');\
 document.body.setAttribute('data-figures',ok+'/'+imgs.length);\
+var de=document.documentElement;\
+document.body.setAttribute('data-layout',de.scrollWidth+'/'+de.clientWidth);\
+var b=[].slice.call(document.querySelectorAll('figure,.card,table,video')),n=0;\
+for(var i=0;i<b.length;i++){for(var j=i+1;j<b.length;j++){\
+if(b[i].contains(b[j])||b[j].contains(b[i])){continue}\
+var p=b[i].getBoundingClientRect(),q=b[j].getBoundingClientRect();\
+if(p.width&&q.width&&p.left<q.right-1&&q.left<p.right-1&&p.top<q.bottom-1&&q.top<p.bottom-1){n++}}}\
+document.body.setAttribute('data-overlaps',n);\
 if(!s){return}\
 if(missing.length===0){s.textContent='All '+imgs.length+' figures loaded.';s.className='ok'}\
 else{s.textContent='Figures not found: '+missing.join(', ');s.className='bad'}});";
@@ -62,8 +78,10 @@ pub(crate) fn render(summary: &Summary<'_>, page: &Page<'_>) -> String {
         esc(&title),
         esc(&title)
     );
-    status_section(&mut h, summary);
+    key_figures(&mut h, summary);
     figures_section(&mut h, page);
+    h.push_str("<h2>Run</h2>\n");
+    status_section(&mut h, summary);
     iteration_table(&mut h, summary);
     if !page.traces.is_empty() {
         h.push_str("<h2>Traces</h2>\n<ul>\n");
@@ -80,6 +98,60 @@ pub(crate) fn render(summary: &Summary<'_>, page: &Page<'_>) -> String {
         esc(&scenario)
     );
     h
+}
+
+/// The first thing a reader wants: how the run ended and its key figures, each a card.
+fn key_figures(h: &mut String, s: &Summary<'_>) {
+    let its = s.iterations;
+    let ok = s.status == Status::Completed;
+    let _ = writeln!(
+        h,
+        "<p class=\"status\">Status: <span class=\"{}\">{}</span> · {} iterations · plant {}</p>",
+        if ok { "ok" } else { "bad" },
+        esc(s.status.as_str()),
+        its.len(),
+        esc(&s.model)
+    );
+    h.push_str("<div class=\"cards\">\n");
+    let mut card = |value: String, what: &str| {
+        let _ = writeln!(
+            h,
+            "<div class=\"card\"><b>{}</b><span>{}</span></div>",
+            esc(&value),
+            esc(what)
+        );
+    };
+    if let Some(first) = its.first() {
+        card(format!("{:.3e} rad", first.rms_error), "RMS error, k = 1");
+    }
+    if let (Some(k), Some(e)) = (s.best_k, s.best_rms_error) {
+        card(
+            format!("{e:.3e} rad"),
+            &format!("smallest RMS error, at k = {k}"),
+        );
+    }
+    if let Some(last) = its.last() {
+        card(
+            format!("{:.3e} rad", last.rms_error),
+            &format!("RMS error, k = {}", last.k),
+        );
+    }
+    let reached = its.iter().find(|i| i.rms_error < 1e-4).map(|i| i.k);
+    card(
+        reached.map_or("not reached".into(), |k| format!("k = {k}")),
+        "RMS error below 1e-4 rad",
+    );
+    if s.torque_limits.is_some() {
+        let saturated: u32 = its.last().map_or(0, |i| i.saturated_samples.iter().sum());
+        card(saturated.to_string(), "samples saturated, last iteration");
+    }
+    if let Some(d) = s.divergence {
+        card(
+            format!("k = {}, t = {:.3} s", d.k, d.t),
+            &format!("diverged: {}", d.reason),
+        );
+    }
+    h.push_str("</div>\n");
 }
 
 fn status_section(h: &mut String, s: &Summary<'_>) {
@@ -143,49 +215,91 @@ fn status_section(h: &mut String, s: &Summary<'_>) {
     h.push_str("</table>\n");
 }
 
+/// The figures in the order a reader wants them: the convergence first, then the tracking
+/// errors (the paper's Figs. 5–8), the positions (Figs. 1–4), and d̂ and the torque, each group
+/// a grid of two columns on a wide screen and one on a narrow one.
 fn figures_section(h: &mut String, page: &Page<'_>) {
-    h.push_str("<h2>Figures</h2>\n");
     if page.plots_skipped {
-        h.push_str("<p>Plots were skipped (<code>--no-plots</code>).</p>\n");
+        h.push_str("<h2>Figures</h2>\n<p>Plots were skipped (<code>--no-plots</code>).</p>\n");
         return;
     }
     h.push_str("<p id=\"figure-check\">Checking the figures…</p>\n");
-    for f in page.figures {
-        let _ = writeln!(
-            h,
-            "<figure><a href=\"{svg}\"><img src=\"{png}\" alt=\"{cap}\" width=\"1000\"></a>\
-             <figcaption>{cap} (<a href=\"{svg}\">SVG</a>)</figcaption></figure>",
-            svg = esc(&f.svg),
-            png = esc(&f.png),
-            cap = esc(&f.caption)
-        );
+    let kind = |f: &PageFigure| -> usize {
+        let name = f.png.as_str();
+        if name.starts_with("convergence") {
+            0
+        } else if name.starts_with("fig") && name.contains("_e") {
+            1
+        } else if name.starts_with("fig") {
+            2
+        } else {
+            3
+        }
+    };
+    let groups = [
+        "Convergence",
+        "Tracking error, first and last iteration (the paper's Figs. 5–8 for two joints)",
+        "Joint angles, desired and actual (the paper's Figs. 1–4 for two joints)",
+        "Learned d̂ and torque",
+    ];
+    for (g, title) in groups.iter().enumerate() {
+        let figures: Vec<&PageFigure> = page.figures.iter().filter(|f| kind(f) == g).collect();
+        if figures.is_empty() {
+            continue;
+        }
+        let _ = writeln!(h, "<h2>{}</h2>\n<div class=\"grid\">", esc(title));
+        for f in figures {
+            let _ = writeln!(
+                h,
+                "<figure><a href=\"{svg}\"><img src=\"{png}\" alt=\"{cap}\" width=\"1000\">\
+                 </a><figcaption>{cap} (<a href=\"{svg}\">SVG</a>)</figcaption>\
+                 </figure>",
+                svg = esc(&f.svg),
+                png = esc(&f.png),
+                cap = esc(&f.caption)
+            );
+        }
+        h.push_str("</div>\n");
     }
 }
 
 fn iteration_table(h: &mut String, s: &Summary<'_>) {
     let n = s.iterations.first().map_or(0, |it| it.max_abs_error.len());
-    h.push_str("<h2>Per iteration</h2>\n<table>\n<tr><th>k</th><th>RMS e [rad]</th>");
+    let mut header = String::from("<tr><th>k</th><th>RMS e [rad]</th>");
     for j in 1..=n {
-        let _ = write!(h, "<th>max|e{j}| [rad]</th>");
+        let _ = write!(header, "<th>max|e{j}| [rad]</th>");
     }
     for j in 1..=n {
-        let _ = write!(h, "<th>max|τ{j}| [N·m]</th>");
+        let _ = write!(header, "<th>max|τ{j}| [N·m]</th>");
     }
     let limited = s.torque_limits.is_some();
     if limited {
         for j in 1..=n {
-            let _ = write!(h, "<th>saturated τ{j} [samples]</th>");
+            let _ = write!(header, "<th>saturated τ{j} [samples]</th>");
         }
     }
-    h.push_str("<th>d̂ error</th></tr>\n");
+    header.push_str("<th>d̂ error</th></tr>\n");
+    let _ = write!(
+        h,
+        "<h2>Per iteration</h2>\n<div class=\"wide\">\n<table>\n{header}"
+    );
     // A page of a million rows helps nobody: at most MAX_TABLE_ROWS, k = 1, the last and evenly
     // spaced ones between (every row is in summary.json).
     let total = s.iterations.len();
     let step = total.div_ceil(MAX_TABLE_ROWS).max(1);
+    let mut shown = 0;
     for (i, it) in s.iterations.iter().enumerate() {
         if !(i % step == 0 || i + 1 == total) {
             continue;
         }
+        if shown == OPEN_TABLE_ROWS {
+            // The rest in a second table, collapsed: the first rows are what a reader scans.
+            let _ = write!(
+                h,
+                "</table>\n<details><summary>the other rows</summary>\n<table>\n{header}"
+            );
+        }
+        shown += 1;
         let _ = write!(h, "<tr><td>{}</td><td>{:.5e}</td>", it.k, it.rms_error);
         for e in &it.max_abs_error {
             let _ = write!(h, "<td>{e:.5e}</td>");
@@ -207,6 +321,10 @@ fn iteration_table(h: &mut String, s: &Summary<'_>) {
         let _ = writeln!(h, "<td>{dhat}</td></tr>");
     }
     h.push_str("</table>\n");
+    if shown > OPEN_TABLE_ROWS {
+        h.push_str("</details>\n");
+    }
+    h.push_str("</div>\n");
     if s.dhat_error.iter().any(Option::is_none) {
         h.push_str(
             "<p>d̂ error: – where it was not checked (a diverged iteration, or one the run's \
@@ -225,6 +343,9 @@ fn iteration_table(h: &mut String, s: &Summary<'_>) {
 
 /// Most rows of the per-iteration table on the page.
 const MAX_TABLE_ROWS: usize = 1000;
+
+/// Rows of the per-iteration table shown open; the others are collapsed.
+const OPEN_TABLE_ROWS: usize = 50;
 
 /// Escapes text for HTML element content and attribute values.
 fn esc(s: &str) -> String {
