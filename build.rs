@@ -48,6 +48,9 @@ fn main() {
         .clang_arg(format!("-I{}", include_dir.join("mujoco").display()))
         .allowlist_function("mj_.*")
         .allowlist_function("mju_.*")
+        // The visualiser and the OpenGL renderer (src/mujoco/render.rs).
+        .allowlist_function("mjv_.*")
+        .allowlist_function("mjr_.*")
         .allowlist_type("mj.*")
         .allowlist_var("mj.*")
         .allowlist_var("mju_.*")
