@@ -173,6 +173,22 @@ impl Data {
         unsafe { ffi::mj_forward(self.model.as_ptr(), self.ptr.as_ptr()) };
     }
 
+    /// Positions and orientations from qpos alone (`mj_kinematics`): body, geom and site frames,
+    /// without the dynamics `forward` also computes.
+    pub(super) fn kinematics(&mut self) {
+        // SAFETY: as in `step`.
+        unsafe { ffi::mj_kinematics(self.model.as_ptr(), self.ptr.as_ptr()) };
+    }
+
+    /// Every geom's position in the world frame, m, 3 values per geom (`geom_xpos`), as of the
+    /// last `forward` or `kinematics`.
+    pub(super) fn geom_xpos(&self) -> &[f64] {
+        let n = 3 * self.model.raw().ngeom as usize;
+        // SAFETY: MuJoCo allocates geom_xpos with 3 ngeom mjtNum for the life of the mjData;
+        // `&self` rules out a concurrent `&mut`.
+        unsafe { super::raw_slice(self.ptr.as_ref().geom_xpos, n) }
+    }
+
     /// Inverse dynamics (`mj_inverse`): from qpos, qvel and qacc, the force that produces qacc,
     /// in [`Data::qfrc_inverse`].
     pub fn inverse(&mut self) {

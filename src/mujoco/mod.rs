@@ -3,12 +3,16 @@
 //! [`Model`] owns an `mjModel` and [`Data`] an `mjData` together with an `Arc` of its model, so
 //! the model outlives every state made from it. Arrays are exposed as slices sized from the model.
 //! MuJoCo's process-wide warning and error hooks are installed once, by [`install_handlers`], before the first model is loaded.
+//!
+//! [`Camera`] and [`Framing`] say where a renderer looks from.
 
+mod camera;
 mod data;
 mod ffi;
 mod hooks;
 mod model;
 
+pub use camera::{Camera, CameraError, Framing};
 pub use data::{Data, Warning, WarningCounts};
 pub use hooks::{install_handlers, MUJOCO_ERROR_EXIT};
 pub use model::{ActuatorInfo, JointKind, Model, MAX_MODEL_BYTES};
