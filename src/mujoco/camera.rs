@@ -187,6 +187,19 @@ impl Camera {
         let f = self.forward();
         std::array::from_fn(|k| self.lookat[k] - self.distance * f[k])
     }
+
+    /// The camera as MuJoCo takes it.
+    pub(super) fn to_raw(self) -> ffi::mjvCamera {
+        ffi::mjvCamera {
+            type_: ffi::mjtCamera__mjCAMERA_FREE as i32,
+            fixedcamid: -1,
+            trackbodyid: -1,
+            lookat: self.lookat,
+            distance: self.distance,
+            azimuth: self.azimuth,
+            elevation: self.elevation,
+        }
+    }
 }
 
 /// How to frame an arm: the direction to look from, and the room to leave around it.

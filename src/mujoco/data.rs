@@ -189,6 +189,11 @@ impl Data {
         unsafe { super::raw_slice(self.ptr.as_ref().geom_xpos, n) }
     }
 
+    /// The raw pointer, for the renderer's `mjv_updateScene` (which takes a mutable `mjData`).
+    pub(super) fn as_mut_ptr(&mut self) -> *mut ffi::mjData {
+        self.ptr.as_ptr()
+    }
+
     /// Inverse dynamics (`mj_inverse`): from qpos, qvel and qacc, the force that produces qacc,
     /// in [`Data::qfrc_inverse`].
     pub fn inverse(&mut self) {

@@ -4,18 +4,24 @@
 //! the model outlives every state made from it. Arrays are exposed as slices sized from the model.
 //! MuJoCo's process-wide warning and error hooks are installed once, by [`install_handlers`], before the first model is loaded.
 //!
-//! [`Camera`] and [`Framing`] say where a renderer looks from.
+//! [`Renderer`] draws a state with MuJoCo's own OpenGL renderer into a [`Frame`], offscreen, in a
+//! [`GlContext`] made from EGL without any display; [`Camera`] and [`Framing`] say where it looks
+//! from. Without EGL on the machine only rendering fails, with [`RenderError::EglUnavailable`].
 
 mod camera;
 mod data;
+mod egl;
 mod ffi;
 mod hooks;
 mod model;
+mod render;
 
 pub use camera::{Camera, CameraError, Framing};
 pub use data::{Data, Warning, WarningCounts};
+pub use egl::{EglPlatform, GlContext, GlInfo};
 pub use hooks::{install_handlers, MUJOCO_ERROR_EXIT};
 pub use model::{ActuatorInfo, JointKind, Model, MAX_MODEL_BYTES};
+pub use render::{Frame, Quality, RenderError, Renderer, EGL_PACKAGES};
 
 use std::ffi::CStr;
 use std::path::PathBuf;

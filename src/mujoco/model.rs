@@ -255,6 +255,41 @@ impl Model {
         }
     }
 
+    /// The size of MuJoCo's offscreen framebuffer, pixels: `<visual><global offwidth offheight>`
+    /// (640 × 480 unless the model says otherwise).
+    pub fn offscreen_size(&self) -> (u32, u32) {
+        let g = &self.raw().vis.global;
+        (g.offwidth.max(0) as u32, g.offheight.max(0) as u32)
+    }
+
+    /// A copy of this model whose offscreen framebuffer is `width` × `height` pixels with
+    /// `samples` multisamples, and whose shadow map is `shadow_size` pixels square: in MuJoCo 2.2
+    /// `mjr_makeContext` reads these from the model, and nothing changes them later.
+    pub(super) fn with_render_buffers(
+        &self,
+        width: u32,
+        height: u32,
+        samples: u32,
+        shadow_size: u32,
+    ) -> Model {
+        // SAFETY: as in `without_actuator_limits`.
+        let copy = unsafe { ffi::mj_copyModel(std::ptr::null_mut(), self.ptr.as_ptr()) };
+        let mut ptr = NonNull::new(copy).expect("MuJoCo could not allocate a copy of the model");
+        // SAFETY: the copy is owned here alone. The numbers fit in c_int: the caller checked the
+        // sizes against the OpenGL limits, which are c_int, and the samples are clamped.
+        unsafe {
+            let vis = &mut ptr.as_mut().vis;
+            vis.global.offwidth = width as c_int;
+            vis.global.offheight = height as c_int;
+            vis.quality.offsamples = samples.min(c_int::MAX as u32) as c_int;
+            vis.quality.shadowsize = shadow_size as c_int;
+        }
+        Model {
+            ptr,
+            load_warning: self.load_warning.clone(),
+        }
+    }
+
     /// Each joint's range (`jnt_limited`, `jnt_range`), in joint order, if it is limited: rad for a
     /// hinge, m for a slide.
     pub fn joint_ranges(&self) -> Vec<Option<[f64; 2]>> {

@@ -1,0 +1,579 @@
+//! MuJoCo 2.2's own visualiser and OpenGL renderer, offscreen: the plant's geometry drawn from
+//! a model and a state into an RGB frame, with no window (the context comes from EGL; see
+//! [`GlContext`]).
+//!
+//! One frame is `mjv_updateScene` (the abstract scene from the state), `mjr_render` (into
+//! MuJoCo's offscreen framebuffer, `mjFB_OFFSCREEN`) and `mjr_readPixels`, whose bottom-up rows
+//! are flipped so that a [`Frame`] reads top-down like an image file.
+//!
+//! MuJoCo answers a failure inside `mjr_makeContext` (no OpenGL functions, a framebuffer it cannot
+//! make) with `mju_error`, whose hook ends the process (see [`super::install_handlers`]). So
+//! [`Renderer::new`] first checks what MuJoCo would check: the OpenGL version and extensions, the
+//! frame size against the driver's limits, the shadow map against the largest texture, the
+//! number of textures. What remains is running out of memory.
+
+use std::sync::Arc;
+
+use super::egl::{egl_error_name, GlInfo};
+use super::{ffi, Camera, Data, GlContext, Model, Warning};
+
+/// Installing these gives a headless OpenGL context on Debian 12 (llvmpipe, no GPU needed).
+pub const EGL_PACKAGES: &str = "libegl1, libegl-mesa0 and libgl1-mesa-dri";
+
+/// MuJoCo's font scale for any text drawn into the frame (`mjFONTSCALE_100`: the size for a
+/// screen without DPI scaling, legible at 640 × 480).
+const FONT_SCALE: i32 = ffi::mjtFontScale__mjFONTSCALE_100 as i32;
+
+/// Room in the scene beyond the model's own geoms: a second copy of every geom (a ghost arm)
+/// and MuJoCo's decorations.
+const EXTRA_GEOMS: usize = 1000;
+
+/// Why a frame cannot be rendered.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// There is no headless OpenGL on this machine: libEGL is missing, or gives no display
+    /// without a window system. Everything but rendering still works.
+    #[error(
+        "EGL is unavailable: {reason}; headless rendering needs the Debian packages {EGL_PACKAGES}"
+    )]
+    EglUnavailable {
+        /// What is missing, in one line.
+        reason: String,
+    },
+    /// An EGL call failed.
+    #[error("{call} failed: {}", egl_error_name(*code))]
+    Egl {
+        /// The call, e.g. `eglCreateContext`.
+        call: &'static str,
+        /// `eglGetError()` right after it.
+        code: i32,
+    },
+    /// The OpenGL context lacks what MuJoCo's renderer needs.
+    #[error("MuJoCo's renderer needs OpenGL 1.5 with GL_ARB_framebuffer_object and GL_ARB_vertex_buffer_object; this context ({info}) lacks {missing}")]
+    GlUnsupported {
+        /// The driver's renderer and version.
+        info: String,
+        /// What it lacks, comma-separated.
+        missing: String,
+    },
+    /// A frame must have at least one pixel.
+    #[error("a frame must be at least 1 × 1 pixel, not {width} × {height}")]
+    EmptyFrame {
+        /// Width asked for, pixels.
+        width: u32,
+        /// Height asked for, pixels.
+        height: u32,
+    },
+    /// The frame is larger than the driver's framebuffer or viewport.
+    #[error("a {width} × {height} frame is larger than this OpenGL ({info}) renders: at most {max_width} × {max_height} pixels")]
+    FrameTooLarge {
+        /// Width asked for, pixels.
+        width: u32,
+        /// Height asked for, pixels.
+        height: u32,
+        /// The largest width, pixels.
+        max_width: u32,
+        /// The largest height, pixels.
+        max_height: u32,
+        /// The driver's renderer and version.
+        info: String,
+    },
+    /// The shadow map is larger than the driver's largest texture.
+    #[error("a shadow map of {size} pixels (<visual><quality shadowsize>) is more than the largest texture this OpenGL ({info}) makes, {max}")]
+    ShadowTooLarge {
+        /// The shadow map's side, pixels.
+        size: u32,
+        /// `GL_MAX_TEXTURE_SIZE`, pixels.
+        max: i32,
+        /// The driver's renderer and version.
+        info: String,
+    },
+    /// The model has more textures than MuJoCo's renderer holds.
+    #[error("the model has {count} textures; MuJoCo's renderer holds at most {max}")]
+    TooManyTextures {
+        /// `ntex`.
+        count: usize,
+        /// `mjMAXTEXTURE`.
+        max: usize,
+    },
+    /// The state given belongs to another model than the renderer's (another `Arc`, even of
+    /// the same file: the renderer's meshes and textures were uploaded from its own).
+    #[error(
+        "the state belongs to another model than the renderer's; make it from the renderer's model"
+    )]
+    ForeignData,
+    /// The scene holds fewer geoms than this state draws (MuJoCo's `mjWARN_VGEOMFULL`): a frame
+    /// would miss some.
+    #[error(
+        "the scene holds {max_geoms} geoms and this state draws more; the frame would miss some"
+    )]
+    SceneFull {
+        /// The scene's capacity.
+        max_geoms: usize,
+    },
+    /// MuJoCo made no offscreen framebuffer (it makes none of size 0).
+    #[error("MuJoCo made no offscreen framebuffer")]
+    NoOffscreenBuffer,
+    /// OpenGL reported an error while rendering (e.g. out of memory).
+    #[error("OpenGL error {code:#06x} while rendering ({info})")]
+    Gl {
+        /// `glGetError()`.
+        code: i32,
+        /// The driver's renderer and version.
+        info: String,
+    },
+}
+
+impl RenderError {
+    /// `true` when this machine cannot render at all (no EGL, EGL refuses a context, or the
+    /// OpenGL is too old): a caller should then skip what needs frames, say why in one line,
+    /// and carry on. `false` for errors in what was asked (a frame size, a model, a state).
+    pub fn is_unavailable(&self) -> bool {
+        matches!(
+            self,
+            RenderError::EglUnavailable { .. }
+                | RenderError::Egl { .. }
+                | RenderError::GlUnsupported { .. }
+        )
+    }
+}
+
+/// An RGB image, 8 bits per channel, rows top-down, pixels left to right: `3 · width · height`
+/// bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Frame {
+    width: u32,
+    height: u32,
+    rgb: Vec<u8>,
+}
+
+impl Frame {
+    /// A black frame.
+    pub fn new(width: u32, height: u32) -> Frame {
+        Frame {
+            width,
+            height,
+            rgb: vec![0; 3 * width as usize * height as usize],
+        }
+    }
+
+    /// Width, pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height, pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The pixels, row by row from the top, `[r, g, b]` each.
+    pub fn rgb(&self) -> &[u8] {
+        &self.rgb
+    }
+
+    /// The pixels, as [`Frame::rgb`], without copying.
+    pub fn into_rgb(self) -> Vec<u8> {
+        self.rgb
+    }
+
+    /// The pixel in column `x` from the left and row `y` from the top.
+    ///
+    /// # Panics
+    /// If `x` or `y` is outside the frame (a programming error).
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
+        assert!(
+            x < self.width && y < self.height,
+            "pixel ({x}, {y}) outside {} × {}",
+            self.width,
+            self.height
+        );
+        let i = 3 * (y as usize * self.width as usize + x as usize);
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+
+    fn resize(&mut self, width: u32, height: u32) {
+        self.width = width;
+        self.height = height;
+        self.rgb.resize(3 * width as usize * height as usize, 0);
+    }
+
+    /// Turns OpenGL's bottom-up rows into top-down ones, in place.
+    fn flip_rows(&mut self) {
+        let row = 3 * self.width as usize;
+        let h = self.height as usize;
+        for y in 0..h / 2 {
+            let (top, bottom) = self.rgb.split_at_mut((h - 1 - y) * row);
+            top[y * row..(y + 1) * row].swap_with_slice(&mut bottom[..row]);
+        }
+    }
+}
+
+/// How finely frames are drawn: MuJoCo's anti-aliasing and shadows, the model's
+/// `<visual><quality>` unless the caller says otherwise.
+///
+/// On llvmpipe (no GPU) these decide the cost of a frame far more than its size: at 640 × 480 on
+/// two shared cores a frame took 16-40 ms with MuJoCo's defaults (4 samples, 4096-pixel shadow
+/// map), 5-12 ms without the shadows and 1-5 ms with neither (RENDER-NOTES.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Quality {
+    /// Multisample anti-aliasing samples per pixel (`offsamples`, 4 by default); 0 draws aliased
+    /// edges. MuJoCo lowers it to the driver's `GL_MAX_SAMPLES`.
+    pub samples: u32,
+    /// The side of the square shadow map, pixels (`shadowsize`, 4096 by default); 0 draws no
+    /// shadows.
+    pub shadow_size: u32,
+}
+
+impl Quality {
+    /// No anti-aliasing and no shadows: the fastest frames.
+    pub const FAST: Quality = Quality {
+        samples: 0,
+        shadow_size: 0,
+    };
+
+    /// The model's own `<visual><quality offsamples shadowsize>`.
+    pub fn of_model(model: &Model) -> Quality {
+        let q = &model.raw().vis.quality;
+        Quality {
+            samples: q.offsamples.max(0) as u32,
+            shadow_size: q.shadowsize.max(0) as u32,
+        }
+    }
+}
+
+/// MuJoCo's offscreen renderer for one model: its abstract scene (`mjvScene`), visual options
+/// (`mjvOption`, MuJoCo's defaults) and GPU resources (`mjrContext`: meshes, textures, the
+/// offscreen framebuffer of the size asked for), in an OpenGL context of its own.
+///
+/// Neither `Send` nor `Sync`, like its [`GlContext`]: make it on the thread that renders. Several
+/// renderers may live on one thread; each makes its own context current when it renders.
+pub struct Renderer {
+    model: Arc<Model>,
+    width: u32,
+    height: u32,
+    quality: Quality,
+    max_geoms: usize,
+    option: ffi::mjvOption,
+    scene: Box<ffi::mjvScene>,
+    context: Box<ffi::mjrContext>,
+    /// Dropped last, after `Drop::drop` has freed the scene and MuJoCo's GPU resources.
+    gl: GlContext,
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer")
+            .field("width", &self.width)
+            .field("height", &self.height)
+            .field("quality", &self.quality)
+            .field("max_geoms", &self.max_geoms)
+            .field("gl", &self.gl)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Renderer {
+    /// A renderer of `model` into `width` × `height` frames at the model's [`Quality`], in a
+    /// new headless OpenGL context.
+    ///
+    /// # Errors
+    /// [`RenderError::is_unavailable`] errors when this machine cannot render; otherwise the
+    /// size is 0 or beyond the driver's limits, or the model's shadow map or texture count is
+    /// beyond what the driver or MuJoCo holds.
+    pub fn new(model: Arc<Model>, width: u32, height: u32) -> Result<Renderer, RenderError> {
+        let quality = Quality::of_model(&model);
+        Renderer::with_quality(model, width, height, quality)
+    }
+
+    /// As [`Renderer::new`], at the quality given instead of the model's.
+    ///
+    /// # Errors
+    /// As [`Renderer::new`], with the shadow map of `quality`.
+    pub fn with_quality(
+        model: Arc<Model>,
+        width: u32,
+        height: u32,
+        quality: Quality,
+    ) -> Result<Renderer, RenderError> {
+        if width == 0 || height == 0 {
+            return Err(RenderError::EmptyFrame { width, height });
+        }
+        let gl = GlContext::new()?;
+        check_limits(&model, &gl, width, height, quality)?;
+
+        let ngeom = model.raw().ngeom.max(0) as usize;
+        let max_geoms = 2 * ngeom + EXTRA_GEOMS;
+        let mut option = ffi::mjvOption::default();
+        let mut scene = Box::<ffi::mjvScene>::default();
+        let mut context = Box::<ffi::mjrContext>::default();
+        // MuJoCo 2.2 sizes the offscreen buffer and the shadow map from the model when it makes
+        // the context; a copy with the numbers asked for serves that one call (the context keeps
+        // no pointer to it).
+        let sized;
+        let for_context: &Model = if model.offscreen_size() == (width, height)
+            && Quality::of_model(&model) == quality
+        {
+            &model
+        } else {
+            sized = model.with_render_buffers(width, height, quality.samples, quality.shadow_size);
+            &sized
+        };
+        // SAFETY: option, scene and context are writable and set to MuJoCo's defaults before
+        // use; mjv_makeScene allocates `max_geoms` geoms for a valid model (mju_error, which
+        // ends the process, if memory runs out). mjr_makeContext runs with this renderer's
+        // context current (GlContext::new made it so, and nothing since changed it), after
+        // check_limits and GlContext::new checked what it would otherwise answer with mju_error;
+        // it uploads the model's meshes and textures and keeps no pointer to the model.
+        unsafe {
+            ffi::mjv_defaultOption(&mut option);
+            ffi::mjv_defaultScene(scene.as_mut());
+            ffi::mjv_makeScene(model.as_ptr(), scene.as_mut(), max_geoms as i32);
+            ffi::mjr_defaultContext(context.as_mut());
+            ffi::mjr_makeContext(for_context.as_ptr(), context.as_mut(), FONT_SCALE);
+            ffi::mjr_setBuffer(ffi::mjtFramebuffer__mjFB_OFFSCREEN as i32, context.as_mut());
+        }
+        let renderer = Renderer {
+            model,
+            width,
+            height,
+            quality,
+            max_geoms,
+            option,
+            scene,
+            context,
+            gl,
+        };
+        // From here on `renderer` frees everything if anything fails.
+        let c = &renderer.context;
+        if c.offFBO == 0
+            || c.currentBuffer != ffi::mjtFramebuffer__mjFB_OFFSCREEN as i32
+            || (c.offWidth, c.offHeight) != (width as i32, height as i32)
+            || c.shadowSize != quality.shadow_size as i32
+        {
+            return Err(RenderError::NoOffscreenBuffer);
+        }
+        Ok(renderer)
+    }
+
+    /// A renderer of `model` into frames of the model's own offscreen size
+    /// (`<visual><global offwidth offheight>`, 640 × 480 by default).
+    ///
+    /// # Errors
+    /// As [`Renderer::new`].
+    pub fn at_model_size(model: Arc<Model>) -> Result<Renderer, RenderError> {
+        let (width, height) = model.offscreen_size();
+        Renderer::new(model, width, height)
+    }
+
+    /// The model it renders.
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    /// Frame width, pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Frame height, pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The quality it draws at (the samples asked for; MuJoCo may use fewer).
+    pub fn quality(&self) -> Quality {
+        self.quality
+    }
+
+    /// The OpenGL it renders with.
+    pub fn gl_info(&self) -> &GlInfo {
+        self.gl.info()
+    }
+
+    /// Renders `data` as seen by `camera` into a new frame. See [`Renderer::render_into`].
+    ///
+    /// # Errors
+    /// As [`Renderer::render_into`].
+    pub fn render(&mut self, data: &mut Data, camera: &Camera) -> Result<Frame, RenderError> {
+        let mut frame = Frame::new(self.width, self.height);
+        self.render_into(data, camera, &mut frame)?;
+        Ok(frame)
+    }
+
+    /// Renders `data` as seen by `camera` into `frame`, which is resized to the renderer's size
+    /// (so a frame reused from one call to the next is not reallocated).
+    ///
+    /// The state is drawn as it is: positions come from the last [`Data::forward`] (or
+    /// `mj_kinematics`), so set qpos and call `forward` first. `data` is taken mutably because
+    /// `mjv_updateScene` counts `mjWARN_VGEOMFULL` in it; nothing else of it changes.
+    ///
+    /// # Errors
+    /// [`RenderError::ForeignData`] if `data` was not made from this renderer's model (the same
+    /// `Arc`); [`RenderError::Egl`] if its context cannot be made current;
+    /// [`RenderError::SceneFull`] if the state draws more geoms than the scene holds;
+    /// [`RenderError::Gl`] if OpenGL reports an error.
+    pub fn render_into(
+        &mut self,
+        data: &mut Data,
+        camera: &Camera,
+        frame: &mut Frame,
+    ) -> Result<(), RenderError> {
+        if !Arc::ptr_eq(data.model(), &self.model) {
+            return Err(RenderError::ForeignData);
+        }
+        self.gl.make_current()?;
+        let full = Warning::ALL
+            .iter()
+            .position(|&w| w == Warning::VisualGeomFull)
+            .expect("VisualGeomFull is one of Warning::ALL");
+        let before = data.warnings().0[full];
+        let mut camera = camera.to_raw();
+        // SAFETY: model and data belong together (checked above), the option, the camera and
+        // the scene (made for this model) are valid and exclusively borrowed; no perturbation.
+        unsafe {
+            ffi::mjv_updateScene(
+                self.model.as_ptr(),
+                data.as_mut_ptr(),
+                &self.option,
+                std::ptr::null(),
+                &mut camera,
+                ffi::mjtCatBit__mjCAT_ALL as i32,
+                self.scene.as_mut(),
+            );
+        }
+        if data.warnings().0[full] > before {
+            return Err(RenderError::SceneFull {
+                max_geoms: self.max_geoms,
+            });
+        }
+        let viewport = ffi::mjrRect {
+            left: 0,
+            bottom: 0,
+            width: self.width as i32,
+            height: self.height as i32,
+        };
+        frame.resize(self.width, self.height);
+        // SAFETY: this renderer's context is current (above) and its offscreen buffer is bound
+        // and exactly `viewport` large (checked in `new`); `frame` holds 3 · width · height bytes,
+        // what mjr_readPixels writes for RGB with the pack alignment of 1 mjr_makeContext sets;
+        // no depth is read.
+        let error = unsafe {
+            ffi::mjr_render(viewport, self.scene.as_mut(), self.context.as_ref());
+            ffi::mjr_readPixels(
+                frame.rgb.as_mut_ptr(),
+                std::ptr::null_mut(),
+                viewport,
+                self.context.as_ref(),
+            );
+            ffi::mjr_getError()
+        };
+        if error != 0 {
+            return Err(RenderError::Gl {
+                code: error,
+                info: self.gl.info().to_string(),
+            });
+        }
+        frame.flip_rows();
+        Ok(())
+    }
+}
+
+/// What `mjr_makeContext` would otherwise answer with `mju_error`, which ends the process.
+fn check_limits(
+    model: &Model,
+    gl: &GlContext,
+    width: u32,
+    height: u32,
+    quality: Quality,
+) -> Result<(), RenderError> {
+    let limits = gl.limits();
+    let max = |a: i32, b: i32| a.min(b).max(0) as u32;
+    let (max_width, max_height) = (
+        max(limits.renderbuffer, limits.viewport[0]),
+        max(limits.renderbuffer, limits.viewport[1]),
+    );
+    if width > max_width || height > max_height {
+        return Err(RenderError::FrameTooLarge {
+            width,
+            height,
+            max_width,
+            max_height,
+            info: gl.info().to_string(),
+        });
+    }
+    if quality.shadow_size > limits.texture.max(0) as u32 {
+        return Err(RenderError::ShadowTooLarge {
+            size: quality.shadow_size,
+            max: limits.texture,
+            info: gl.info().to_string(),
+        });
+    }
+    let ntex = model.raw().ntex.max(0) as usize;
+    if ntex > ffi::mjMAXTEXTURE as usize {
+        return Err(RenderError::TooManyTextures {
+            count: ntex,
+            max: ffi::mjMAXTEXTURE as usize,
+        });
+    }
+    Ok(())
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        // mjr_freeContext deletes GL objects by name in whatever context is current: it must be
+        // this renderer's, or none (then the deletes are no-ops and the EGL context's own
+        // destruction frees the objects), never another renderer's.
+        if self.gl.make_current().is_err() {
+            self.gl.release_current();
+        }
+        // SAFETY: the context and scene were made by `new` and are freed once, here; the GL
+        // context is current or none is (above). mjr_freeContext also frees the skins' CPU arrays,
+        // so it runs either way. The EGL context is destroyed after this, when `gl` drops.
+        unsafe {
+            ffi::mjr_freeContext(self.context.as_mut());
+            ffi::mjv_freeScene(self.scene.as_mut());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_flip_to_top_down_rows() {
+        // Three rows of two pixels, bottom-up as OpenGL reads them: row r holds the value r.
+        let mut f = Frame::new(2, 3);
+        for (r, row) in f.rgb.chunks_exact_mut(6).enumerate() {
+            row.fill(r as u8);
+        }
+        f.flip_rows();
+        assert_eq!(f.pixel(0, 0), [2, 2, 2]);
+        assert_eq!(f.pixel(1, 1), [1, 1, 1]);
+        assert_eq!(f.pixel(1, 2), [0, 0, 0]);
+        // An even number of rows swaps them all.
+        let mut g = Frame::new(1, 2);
+        g.rgb.copy_from_slice(&[1, 1, 1, 2, 2, 2]);
+        g.flip_rows();
+        assert_eq!(g.rgb(), &[2, 2, 2, 1, 1, 1]);
+    }
+
+    #[test]
+    fn only_machine_errors_count_as_unavailable() {
+        let missing = RenderError::EglUnavailable {
+            reason: "libEGL.so.1 cannot be loaded".into(),
+        };
+        assert!(missing.is_unavailable());
+        let text = missing.to_string();
+        assert!(!text.contains('\n'), "{text}");
+        assert!(text.contains("libegl1"), "{text}");
+        assert!(!RenderError::EmptyFrame {
+            width: 0,
+            height: 1
+        }
+        .is_unavailable());
+        assert!(!RenderError::ForeignData.is_unavailable());
+    }
+}
