@@ -49,6 +49,18 @@ fn renderer(test: &str, model: &Arc<Model>, width: u32, height: u32) -> Option<R
     }
 }
 
+/// The two-link arm with a renderer of WIDTH × HEIGHT, a camera framing both test poses, and a
+/// `Data`; `None` (said) where EGL is unavailable.
+fn two_link_scene(test: &str) -> Option<(Renderer, Camera, Data)> {
+    let m = model("two_link.xml");
+    let r = renderer(test, &m, WIDTH, HEIGHT)?;
+    let camera = Framing::default()
+        .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
+        .unwrap();
+    let data = Data::new(Arc::clone(&m));
+    Some((r, camera, data))
+}
+
 /// `data` at configuration `q`, positions computed.
 fn at(data: &mut Data, q: &[f64]) {
     data.qpos_mut().copy_from_slice(q);
@@ -117,14 +129,9 @@ fn is_tip_mass(p: [u8; 3]) -> bool {
 #[test]
 fn two_link_frames_differ_where_the_arm_moved_and_repeat_exactly() {
     let test = "two_link_frames_differ_where_the_arm_moved_and_repeat_exactly";
-    let m = model("two_link.xml");
-    let Some(mut r) = renderer(test, &m, WIDTH, HEIGHT) else {
+    let Some((mut r, camera, mut data)) = two_link_scene(test) else {
         return;
     };
-    let camera = Framing::default()
-        .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
-        .unwrap();
-    let mut data = Data::new(Arc::clone(&m));
     at(&mut data, &HANGING);
     let hanging = r.render(&mut data, &camera).unwrap();
     at(&mut data, &STRETCHED);
@@ -179,14 +186,9 @@ fn two_link_frames_differ_where_the_arm_moved_and_repeat_exactly() {
 #[test]
 fn a_frame_is_not_one_colour_and_the_arm_is_framed_whole() {
     let test = "a_frame_is_not_one_colour_and_the_arm_is_framed_whole";
-    let m = model("two_link.xml");
-    let Some(mut r) = renderer(test, &m, WIDTH, HEIGHT) else {
+    let Some((mut r, camera, mut data)) = two_link_scene(test) else {
         return;
     };
-    let camera = Framing::default()
-        .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
-        .unwrap();
-    let mut data = Data::new(Arc::clone(&m));
     for q in [HANGING, STRETCHED] {
         at(&mut data, &q);
         let f = r.render(&mut data, &camera).unwrap();
@@ -413,14 +415,9 @@ fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
 #[test]
 fn a_frame_saved_as_png_reads_back() {
     let test = "a_frame_saved_as_png_reads_back";
-    let m = model("two_link.xml");
-    let Some(mut r) = renderer(test, &m, WIDTH, HEIGHT) else {
+    let Some((mut r, camera, mut data)) = two_link_scene(test) else {
         return;
     };
-    let camera = Framing::default()
-        .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
-        .unwrap();
-    let mut data = Data::new(Arc::clone(&m));
     at(&mut data, &[-0.6, 0.9]);
     let frame = r.render(&mut data, &camera).unwrap();
 

@@ -238,6 +238,24 @@ pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
     write_via_temp(path, |tmp| std::fs::write(tmp, text))
 }
 
+/// A new empty file in `path`'s folder under a unique name, `.<name>.<random>.tmp`, removed when
+/// dropped unless persisted (renamed to `path`). The caller writes it by its path.
+pub(crate) fn temp_beside(path: &Path) -> std::io::Result<tempfile::TempPath> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let prefix = format!(
+        ".{}.",
+        path.file_name().unwrap_or_default().to_string_lossy()
+    );
+    Ok(tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(".tmp")
+        .tempfile_in(dir)?
+        .into_temp_path())
+}
+
 /// Lets `write` fill a temporary file beside `path` (a unique name, `.<name>.<random>.tmp`, so
 /// two processes writing the same file never write into one another's), then renames it into
 /// place; on any failure the temporary file is removed, so no partial file is left behind.
@@ -249,21 +267,7 @@ fn write_via_temp(
         path: path.to_path_buf(),
         source,
     };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let prefix = format!(
-        ".{}.",
-        path.file_name().unwrap_or_default().to_string_lossy()
-    );
-    let tmp = tempfile::Builder::new()
-        .prefix(&prefix)
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(fail)?;
-    // `write` opens the file by its path; the handle is dropped (the file kept) until persisted.
-    let tmp = tmp.into_temp_path();
+    let tmp = temp_beside(path).map_err(fail)?;
     write(&tmp).map_err(fail)?;
     tmp.persist(path).map_err(|e| fail(e.error))
 }

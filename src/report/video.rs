@@ -106,24 +106,10 @@ impl Video {
                 expected: "1 to 240 frames per second",
             });
         }
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        let write_err = |source| VideoError::Write {
+        let tmp = super::temp_beside(path).map_err(|source| VideoError::Write {
             path: path.to_path_buf(),
             source,
-        };
-        let prefix = format!(
-            ".{}.",
-            path.file_name().unwrap_or_default().to_string_lossy()
-        );
-        let tmp = tempfile::Builder::new()
-            .prefix(&prefix)
-            .suffix(".tmp")
-            .tempfile_in(dir)
-            .map_err(write_err)?
-            .into_temp_path();
+        })?;
         let mut child = Command::new("ffmpeg")
             .args([
                 "-hide_banner",
