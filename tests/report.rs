@@ -328,6 +328,36 @@ fn report_page_layout_at_two_widths() {
         chromium(&page, &[&size, &format!("--screenshot={}", shot.display())]);
         assert_eq!(png_size(&shot).0, width, "screenshot width");
     }
+    // The checks can fail: a page with something too wide and a card over the figures.
+    let html = std::fs::read_to_string(&page).unwrap();
+    let broken = out.join("broken.html");
+    std::fs::write(
+        &broken,
+        html.replacen(
+            "<div class=\"cards\">",
+            "<div style=\"width:3000px\">wide</div><div class=\"card\" style=\"position:\
+             absolute;top:0;left:0;width:900px;height:3000px\">over</div><div class=\"cards\">",
+            1,
+        ),
+    )
+    .unwrap();
+    let (dom, _) = chromium(&broken, &["--window-size=800,3000", "--dump-dom"]);
+    let layout = dom
+        .split("data-layout=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    let (scroll, window) = layout.split_once('/').unwrap();
+    assert!(
+        scroll.parse::<u32>().unwrap() > window.parse::<u32>().unwrap(),
+        "{layout}"
+    );
+    assert!(
+        !dom.contains("data-overlaps=\"0\""),
+        "the overlap went unnoticed"
+    );
 }
 
 /// With stdout not a terminal (as here and in CI) nothing but the table goes out: no bar, no
