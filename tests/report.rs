@@ -218,6 +218,11 @@ fn chromium_dump_dom(page: &Path) -> (String, String) {
 /// Chromium on `page` with `extra` flags (`--dump-dom`, `--screenshot=...`, `--window-size=...`);
 /// returns stdout and stderr.
 fn chromium(page: &Path, extra: &[&str]) -> (String, String) {
+    chromium_at(&format!("file://{}", page.display()), extra)
+}
+
+/// As [`chromium`], at any URL (a page with a query, say).
+fn chromium_at(url: &str, extra: &[&str]) -> (String, String) {
     let exe = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
         .into_iter()
         .find(|p| Path::new(p).exists())
@@ -239,7 +244,7 @@ fn chromium(page: &Path, extra: &[&str]) -> (String, String) {
         ])
         .arg(format!("--user-data-dir={}", profile.path().display()))
         .args(extra)
-        .arg(format!("file://{}", page.display()))
+        .arg(url)
         .output()
         .expect("Chromium starts");
     assert!(o.status.success(), "Chromium failed: {}", stderr(&o));
@@ -294,7 +299,7 @@ fn report_page_loads_in_chromium_with_every_figure() {
 /// figures and the convergence first among them, and a screenshot of each width is taken.
 #[test]
 fn report_page_layout_at_two_widths() {
-    let (_tmp, out) = run_into(&["--iterations", "3"]);
+    let (_tmp, out) = run_into(&["--iterations", "3", "--video"]);
     let page = out.join("index.html").canonicalize().unwrap();
     for width in [1280, 800] {
         let size = format!("--window-size={width},3000");
@@ -358,6 +363,95 @@ fn report_page_layout_at_two_widths() {
         !dom.contains("data-overlaps=\"0\""),
         "the overlap went unnoticed"
     );
+}
+
+/// The value of attribute `name` of the dumped page's `<body>`, if set.
+fn body_attr(dom: &str, name: &str) -> Option<String> {
+    let body = dom.split("<body").nth(1)?.split('>').next()?;
+    body.split(&format!(" {name}=\""))
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .map(str::to_string)
+}
+
+/// The arm's video plays in the report page in headless Chromium, for the paper's arm and for a
+/// six-joint arm (the UR5e): opened as `index.html?check-video`, the page plays it (muted) and
+/// records what Chromium reports. Chromium must find its duration to be the iteration's (T =
+/// 4 s) within one frame (1/30 s), and play at least one second of it in real time, decoding
+/// frames on the way (25-43 frames in the first second, measured). A damaged video must fail the
+/// same check.
+#[test]
+fn report_page_video_plays_in_chromium() {
+    let ur5e = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/scenarios/ur5e.json");
+    let runs: [&[&str]; 2] = [
+        &["--video", "--iterations", "2"],
+        &[
+            "--config",
+            ur5e.to_str().unwrap(),
+            "--video",
+            "--iterations",
+            "1",
+        ],
+    ];
+    for args in runs {
+        let (_tmp, out) = run_into(args);
+        if !out.join("motion.webm").exists() {
+            let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "{args:?}: no video: .ci/run installs EGL and ffmpeg"
+            );
+            assert!(
+                page.contains("No video: "),
+                "{args:?}: no video and no reason"
+            );
+            eprintln!("report_page_video_plays_in_chromium: NOT RUN: this machine made no video");
+            return;
+        }
+        let page = out.join("index.html").canonicalize().unwrap();
+        let url = format!("file://{}?check-video", page.display());
+        let (dom, log) = chromium_at(&url, &["--window-size=1280,3000", "--dump-dom"]);
+        let attr = |name: &str| body_attr(&dom, name);
+        let number = |name: &str| -> f64 {
+            attr(name)
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("{args:?}: {name} = {:?}", attr(name)))
+        };
+        assert_eq!(
+            attr("data-video-state").as_deref(),
+            Some("played"),
+            "{args:?}: error {:?}",
+            attr("data-video-error")
+        );
+        assert_eq!(attr("data-video-error"), None);
+        let duration = number("data-video-duration");
+        assert!(
+            (duration - 4.0).abs() <= 1.0 / 30.0,
+            "{args:?}: duration {duration}"
+        );
+        let time = number("data-video-time");
+        assert!(
+            (1.0..duration).contains(&time),
+            "{args:?}: currentTime {time}"
+        );
+        // Real playback: a second of video took at least 0.9 s of real time and decoded
+        // frames (virtual time would advance currentTime without decoding).
+        assert!(number("data-video-ms") >= 900.0, "{args:?}");
+        assert!(number("data-video-frames") >= 20.0, "{args:?}");
+        assert!(console_lines(&log).is_empty(), "{:?}", console_lines(&log));
+
+        // A damaged video (its first 2000 bytes) does not pass.
+        let bytes = std::fs::read(out.join("motion.webm")).unwrap();
+        std::fs::write(out.join("motion.webm"), &bytes[..2000]).unwrap();
+        let (dom, _) = chromium_at(&url, &["--dump-dom"]);
+        let state = body_attr(&dom, "data-video-state");
+        assert_ne!(
+            state.as_deref(),
+            Some("played"),
+            "{args:?}: a damaged video played"
+        );
+        assert!(state.is_some(), "{args:?}: the check did not run");
+    }
 }
 
 /// With stdout not a terminal (as here and in CI) nothing but the table goes out: no bar, no

@@ -279,6 +279,55 @@ impl Framing {
     }
 }
 
+impl Framing {
+    /// A framing that looks at the motion of `model` through `configurations` where it spreads
+    /// most: along the direction in which the visible geoms' centres vary least (the smallest
+    /// principal axis of their positions over every configuration), from the side with +y (else
+    /// +x) ahead, and from between 15° and 60° above; margin 1.1.
+    ///
+    /// A planar arm is thus seen square on to its plane (the paper's arm, moving in the x-z
+    /// plane, from azimuth 90° as [`Framing::default`]), a spatial arm across its widest motion.
+    ///
+    /// # Errors
+    /// As [`Framing::camera`]: no configuration, one of the wrong length or non-finite, no
+    /// visible geom.
+    pub fn for_motion<I, Q>(model: &Arc<Model>, configurations: I) -> Result<Framing, CameraError>
+    where
+        I: IntoIterator<Item = Q>,
+        Q: AsRef<[f64]>,
+    {
+        let spheres = visible_spheres(model, configurations)?;
+        let n = spheres.len() as f64;
+        let mut mean = nalgebra::Vector3::zeros();
+        for (c, _) in &spheres {
+            mean += nalgebra::Vector3::from(*c) / n;
+        }
+        let mut cov = nalgebra::Matrix3::zeros();
+        for (c, _) in &spheres {
+            let d = nalgebra::Vector3::from(*c) - mean;
+            cov += d * d.transpose();
+        }
+        let eigen = nalgebra::SymmetricEigen::new(cov);
+        let smallest = eigen.eigenvalues.imin();
+        let mut normal = eigen.eigenvectors.column(smallest).into_owned();
+        if normal.y < -1e-9 || (normal.y.abs() <= 1e-9 && normal.x < 0.0) {
+            normal = -normal;
+        }
+        let horizontal = normal.x.hypot(normal.y);
+        let azimuth_deg = if horizontal > 1e-6 {
+            normal.y.atan2(normal.x).to_degrees()
+        } else {
+            Framing::default().azimuth_deg
+        };
+        let elevation_deg = -normal.z.abs().asin().to_degrees().clamp(15.0, 60.0);
+        Ok(Framing {
+            azimuth_deg,
+            elevation_deg,
+            margin: Framing::default().margin,
+        })
+    }
+}
+
 /// The tightest fit of a set of spheres in a view pyramid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Fit {

@@ -21,7 +21,7 @@ pub use data::{Data, Warning, WarningCounts};
 pub use egl::{EglPlatform, GlContext, GlInfo};
 pub use hooks::{install_handlers, MUJOCO_ERROR_EXIT};
 pub use model::{ActuatorInfo, JointKind, Model, MAX_MODEL_BYTES};
-pub use render::{Frame, Quality, RenderError, Renderer, EGL_PACKAGES};
+pub use render::{Frame, Overlay, Quality, RenderError, Renderer, EGL_PACKAGES, GHOST_RGBA};
 
 use std::ffi::CStr;
 use std::path::PathBuf;

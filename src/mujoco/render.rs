@@ -420,7 +420,32 @@ impl Renderer {
         camera: &Camera,
         frame: &mut Frame,
     ) -> Result<(), RenderError> {
-        if !Arc::ptr_eq(data.model(), &self.model) {
+        self.render_with(data, Overlay::default(), camera, frame)
+    }
+
+    /// As [`Renderer::render_into`], with what `overlay` adds: a ghost (the moving bodies' geoms
+    /// at the ghost state's configuration, in [`GHOST_RGBA`], drawn translucent over the state)
+    /// and a caption in the top left corner.
+    ///
+    /// The ghost state must be `forward`ed (or its kinematics computed) like `data`. Where the
+    /// ghost coincides with the arm it tints it; everywhere else it adds its own translucent
+    /// silhouette, so a frame shows both where the arm is and where it should be.
+    ///
+    /// # Errors
+    /// As [`Renderer::render_into`], for the ghost state as for `data`.
+    pub fn render_with(
+        &mut self,
+        data: &mut Data,
+        overlay: Overlay<'_>,
+        camera: &Camera,
+        frame: &mut Frame,
+    ) -> Result<(), RenderError> {
+        let Overlay { ghost, caption } = overlay;
+        if !Arc::ptr_eq(data.model(), &self.model)
+            || ghost
+                .as_ref()
+                .is_some_and(|g| !Arc::ptr_eq(g.model(), &self.model))
+        {
             return Err(RenderError::ForeignData);
         }
         self.gl.make_current()?;
@@ -448,6 +473,9 @@ impl Renderer {
                 max_geoms: self.max_geoms,
             });
         }
+        if let Some(ghost) = ghost {
+            self.add_ghost(ghost, full)?;
+        }
         let viewport = ffi::mjrRect {
             left: 0,
             bottom: 0,
@@ -455,12 +483,26 @@ impl Renderer {
             height: self.height as i32,
         };
         frame.resize(self.width, self.height);
+        let caption = caption
+            .map(|c| std::ffi::CString::new(c.replace('\0', "")).expect("NUL bytes were removed"));
         // SAFETY: this renderer's context is current (above) and its offscreen buffer is bound
         // and exactly `viewport` large (checked in `new`); `frame` holds 3 · width · height bytes,
         // what mjr_readPixels writes for RGB with the pack alignment of 1 mjr_makeContext sets;
         // no depth is read.
         let error = unsafe {
             ffi::mjr_render(viewport, self.scene.as_mut(), self.context.as_ref());
+            if let Some(text) = &caption {
+                // SAFETY: as for mjr_render; the text is NUL-terminated and outlives the call,
+                // and no second column is drawn.
+                ffi::mjr_overlay(
+                    ffi::mjtFont__mjFONT_NORMAL as i32,
+                    ffi::mjtGridPos__mjGRID_TOPLEFT as i32,
+                    viewport,
+                    text.as_ptr(),
+                    std::ptr::null(),
+                    self.context.as_ref(),
+                );
+            }
             ffi::mjr_readPixels(
                 frame.rgb.as_mut_ptr(),
                 std::ptr::null_mut(),
@@ -479,6 +521,63 @@ impl Renderer {
         Ok(())
     }
 }
+
+impl Renderer {
+    /// Appends the moving bodies' geoms of `ghost` (`mjv_addGeoms`, `mjCAT_DYNAMIC`) to the scene
+    /// `mjv_updateScene` just made, in [`GHOST_RGBA`]; `full` is the index of
+    /// `mjWARN_VGEOMFULL` among the warnings.
+    fn add_ghost(&mut self, ghost: &mut Data, full: usize) -> Result<(), RenderError> {
+        let before_warnings = ghost.warnings().0[full];
+        let first = self.scene.ngeom.max(0) as usize;
+        // SAFETY: the ghost state belongs to the renderer's model (checked by the caller); the
+        // option and the scene are valid and exclusively borrowed; mjv_addGeoms appends at most
+        // `maxgeom - ngeom` geoms (warning mjWARN_VGEOMFULL in the ghost state otherwise).
+        unsafe {
+            ffi::mjv_addGeoms(
+                self.model.as_ptr(),
+                ghost.as_mut_ptr(),
+                &self.option,
+                std::ptr::null(),
+                ffi::mjtCatBit__mjCAT_DYNAMIC as i32,
+                self.scene.as_mut(),
+            );
+        }
+        if ghost.warnings().0[full] > before_warnings {
+            return Err(RenderError::SceneFull {
+                max_geoms: self.max_geoms,
+            });
+        }
+        let last = (self.scene.ngeom.max(0) as usize).min(self.max_geoms);
+        // SAFETY: `geoms` holds `maxgeom` = `max_geoms` initialised entries after mjv_makeScene;
+        // entries first..last were just written by mjv_addGeoms; the scene is borrowed
+        // exclusively.
+        let added = unsafe { super::raw_slice_mut(self.scene.geoms, last) };
+        for geom in &mut added[first..] {
+            geom.rgba = GHOST_RGBA;
+            geom.emission = 0.0;
+            geom.specular = 0.0;
+            geom.reflectance = 0.0;
+            geom.texid = -1;
+        }
+        Ok(())
+    }
+}
+
+/// What [`Renderer::render_with`] draws besides the state.
+#[derive(Debug, Default)]
+pub struct Overlay<'a> {
+    /// A second state of the same model, drawn translucent over the first (e.g. the desired
+    /// configuration q_d behind the actual q): a ghost.
+    pub ghost: Option<&'a mut Data>,
+    /// Text in the top left corner, in MuJoCo's font; `\n` starts a new line.
+    pub caption: Option<&'a str>,
+}
+
+/// The ghost's colour and opacity: a light grey at 30 %, which reads on MuJoCo's black
+/// background and over the arm's own colours. MuJoCo draws translucent geoms twice (front to back,
+/// then back to front), so where the ghost lies over itself or over the arm it is about half
+/// opaque.
+pub const GHOST_RGBA: [f32; 4] = [0.85, 0.85, 0.85, 0.3];
 
 /// What `mjr_makeContext` would otherwise answer with `mju_error`, which ends the process.
 fn check_limits(

@@ -35,13 +35,38 @@ pub(crate) struct Page<'a> {
     pub plots_skipped: bool,
     /// File names of the trace CSVs, relative to the page.
     pub traces: &'a [String],
+    /// The arm's video, when one was asked for.
+    pub video: Option<PageVideo>,
+}
+
+/// The arm's video as the page shows it.
+#[derive(Debug, Clone)]
+pub(crate) enum PageVideo {
+    /// Written beside the page.
+    Written {
+        /// File name of the video.
+        file: String,
+        /// File name of the still.
+        still: String,
+        /// Its length, s.
+        duration: f64,
+        /// The last iteration's k.
+        last_k: usize,
+    },
+    /// Skipped, for this reason.
+    Skipped {
+        /// Why, in one line.
+        reason: String,
+        /// File name of the still, if it was made.
+        still: Option<String>,
+    },
 }
 
 const STYLE: &str = "body{font-family:sans-serif;margin:1.5em auto;max-width:1240px;padding:0 1em;\
 color:#222}h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #ccc}\
 table{border-collapse:collapse;font-size:.9em}td,th{padding:2px 10px;text-align:right;\
 border-bottom:1px solid #eee}th{background:#f4f4f4}td.l,th.l{text-align:left}\
-figure{margin:0}img{max-width:100%;height:auto;border:1px solid #ddd}\
+figure{margin:0}img,video{max-width:100%;height:auto;border:1px solid #ddd}\
 figcaption{font-size:.9em;color:#555}pre{background:#f7f7f7;padding:.8em;overflow-x:auto;\
 font-size:.85em}.ok{color:#070}.bad{color:#b00;font-weight:bold}\
 .status{font-size:1.1em}.cards{display:flex;flex-wrap:wrap;gap:.8em;margin:1em 0}\
@@ -66,6 +91,31 @@ document.body.setAttribute('data-overlaps',n);\
 if(!s){return}\
 if(missing.length===0){s.textContent='All '+imgs.length+' figures loaded.';s.className='ok'}\
 else{s.textContent='Figures not found: '+missing.join(', ');s.className='bad'}});";
+
+/// Opened as `index.html?check-video` (by the page test), the page plays its video, muted, and
+/// records in `<body>` what Chromium reports: `data-video-state` (`played` once it has played a
+/// second, else `ended`, `error`, `play-error` or `timeout`), `-duration`, `-time`, `-frames`
+/// (frames decoded), `-ms` (real time it took) and `-error` (the media error's code). Headless
+/// Chromium dumps the page after its `load` event and runs its virtual time budget (in which the
+/// media clock advances without decoding) only then, so a chain of image loads holds the event
+/// back, in real time, until the video has played; a reader opening the page normally gets none
+/// of this.
+const VIDEO_CHECK_SCRIPT: &str = "(function(){if(location.search.indexOf('check-video')<0){return}\
+var v=document.getElementById('motion'),b=document.body,t0=Date.now(),done=false;\
+function set(k,x){b.setAttribute('data-video-'+k,String(x))}\
+function finish(state){if(done){return}done=true;set('state',state);set('duration',v.duration);\
+set('time',v.currentTime);set('frames',v.getVideoPlaybackQuality().totalVideoFrames);\
+set('ms',Date.now()-t0);if(v.error){set('error',v.error.code)}}\
+if(!v){return}\
+(function hold(){if(done){return}if(Date.now()-t0>10000){return finish('timeout')}\
+var i=new Image();i.onload=i.onerror=hold;\
+i.src='data:image/gif;base64,R0lGODlhAQABAIAAAAAAAP///yH5BAEAAAAALAAAAAABAAEAAAIBRAA7'})();\
+function play(){var p=v.play();if(p&&p.catch){p.catch(function(e){set('play-error',e.name);finish('play-error')})}}\
+if(v.readyState>=1){play()}else{v.addEventListener('loadedmetadata',play)}\
+v.addEventListener('timeupdate',function(){if(v.currentTime>=1&&v.currentTime<v.duration&&!v.ended){finish('played')}});\
+v.addEventListener('ended',function(){finish('ended')});\
+v.addEventListener('error',function(){finish('error')});\
+if(v.error){finish('error')}})();";
 
 /// The page, as HTML text.
 pub(crate) fn render(summary: &Summary<'_>, page: &Page<'_>) -> String {
@@ -94,9 +144,13 @@ pub(crate) fn render(summary: &Summary<'_>, page: &Page<'_>) -> String {
     let _ = write!(
         h,
         "<h2>Scenario</h2>\n<p>Re-run with <code>mj_ilc --config summary.json</code> \
-         in this folder.</p>\n<pre>{}</pre>\n<script>{CHECK_SCRIPT}</script>\n</body>\n</html>\n",
+         in this folder.</p>\n<pre>{}</pre>\n<script>{CHECK_SCRIPT}</script>\n",
         esc(&scenario)
     );
+    if matches!(page.video, Some(PageVideo::Written { .. })) {
+        let _ = writeln!(h, "<script>{VIDEO_CHECK_SCRIPT}</script>");
+    }
+    h.push_str("</body>\n</html>\n");
     h
 }
 
@@ -221,6 +275,11 @@ fn status_section(h: &mut String, s: &Summary<'_>) {
 fn figures_section(h: &mut String, page: &Page<'_>) {
     if page.plots_skipped {
         h.push_str("<h2>Figures</h2>\n<p>Plots were skipped (<code>--no-plots</code>).</p>\n");
+        if page.video.is_some() {
+            h.push_str("<div class=\"grid\">\n");
+            video_figure(h, page);
+            h.push_str("</div>\n");
+        }
         return;
     }
     h.push_str("<p id=\"figure-check\">Checking the figures…</p>\n");
@@ -248,6 +307,10 @@ fn figures_section(h: &mut String, page: &Page<'_>) {
             continue;
         }
         let _ = writeln!(h, "<h2>{}</h2>\n<div class=\"grid\">", esc(title));
+        if g == 0 {
+            // The video beside the convergence figure.
+            video_figure(h, page);
+        }
         for f in figures {
             let _ = writeln!(
                 h,
@@ -260,6 +323,47 @@ fn figures_section(h: &mut String, page: &Page<'_>) {
             );
         }
         h.push_str("</div>\n");
+    }
+}
+
+/// The arm's video (or why there is none) as one figure of a grid.
+fn video_figure(h: &mut String, page: &Page<'_>) {
+    match &page.video {
+        None => {}
+        Some(PageVideo::Written {
+            file,
+            still,
+            duration,
+            last_k,
+        }) => {
+            let _ = writeln!(
+                h,
+                "<figure><video id=\"motion\" src=\"{file}\" controls muted preload=\"auto\" \
+                 width=\"1280\" height=\"480\"></video><figcaption>The arm, first \
+                 (k = 1) and last (k = {last_k}) iteration, {duration:.2} s of simulated time \
+                 at 30 frames/s; the translucent ghost is the desired q_d \
+                 (<a href=\"{file}\">video</a>, <a href=\"{still}\">still of k = {last_k}</a>)\
+                 </figcaption></figure>",
+                file = esc(file),
+                still = esc(still),
+            );
+        }
+        Some(PageVideo::Skipped { reason, still }) => {
+            let _ = write!(h, "<figure>");
+            if let Some(still) = still {
+                let _ = write!(
+                    h,
+                    "<a href=\"{s}\"><img src=\"{s}\" alt=\"the arm in the last iteration\" \
+                     width=\"1280\"></a>",
+                    s = esc(still)
+                );
+            }
+            let _ = writeln!(
+                h,
+                "<figcaption class=\"bad\">No video: {}</figcaption></figure>",
+                esc(reason)
+            );
+        }
     }
 }
 

@@ -3,6 +3,7 @@
 
 pub mod conditions;
 pub(crate) mod html;
+pub mod motion;
 pub mod plots;
 pub mod provenance;
 pub mod result_set;
@@ -13,7 +14,7 @@ pub mod trace_csv;
 pub mod video;
 
 pub use result_set::ResultSet;
-pub use run_files::{OutputOptions, RunFiles};
+pub use run_files::{OutputOptions, RunFiles, VideoOutcome, Written, VIDEO_FILE};
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -77,6 +78,15 @@ pub enum OutputError {
         path: PathBuf,
         /// The lock file.
         lock: PathBuf,
+    },
+    /// The arm's video or still could not be made.
+    #[error("{path}: cannot show the arm's motion: {source}")]
+    Motion {
+        /// The video.
+        path: PathBuf,
+        /// What failed.
+        #[source]
+        source: Box<motion::MotionError>,
     },
     /// The output folder exists and may not be replaced, or is not a complete result set.
     #[error("{path}: not replaced as an output folder: {reason}")]
@@ -236,6 +246,30 @@ pub fn write_study_json<T: Serialize>(
 /// Writes `text` to `path` through a temporary file renamed into place.
 pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
     write_via_temp(path, |tmp| std::fs::write(tmp, text))
+}
+
+/// Writes an 8-bit RGB image (`width` × `height` pixels, rows top-down) to `path` as PNG,
+/// through a temporary file renamed into place.
+pub(crate) fn write_png(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+) -> Result<(), OutputError> {
+    write_via_temp(path, |tmp| {
+        // Unbuffered: the encoder writes whole chunks, and a buffer's flush on drop would hide
+        // a write error.
+        let file = std::fs::File::create(tmp)?;
+        let mut encoder = png::Encoder::new(file, width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        writer
+            .write_image_data(rgb)
+            .map_err(std::io::Error::other)?;
+        writer.finish().map_err(std::io::Error::other)?;
+        Ok(())
+    })
 }
 
 /// A new empty file in `path`'s folder under a unique name, `.<name>.<random>.tmp`, removed when

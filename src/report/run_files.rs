@@ -3,16 +3,20 @@
 //! the latest trace, so memory does not grow with the number of iterations.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::html::{self, Page, PageFigure};
+use super::html::{self, Page, PageFigure, PageVideo};
+use super::motion::{self, MotionError, MotionOptions, Replay};
 use super::plots::{self, RunData};
 use super::trace_csv::write_trace_csv;
 use super::{write_json, write_text, OutputError, Summary};
 use crate::dynamics::NominalModel;
 use crate::experiment::JointSeries;
 use crate::experiment::{IterationStats, Trace};
+use crate::mujoco::Model;
 
 /// What a run writes besides `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,6 +47,43 @@ pub struct RunFiles {
     /// File names of the `--trace-every` traces written so far.
     extra_traces: Vec<String>,
     error: Option<OutputError>,
+    /// The plant's model and how to draw it, when the run's motion is to be shown.
+    video: Option<(Arc<Model>, MotionOptions)>,
+}
+
+/// File name of the video of the first and the last iteration.
+pub const VIDEO_FILE: &str = "motion.webm";
+
+/// What [`RunFiles::finish`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    /// Every file, in order.
+    pub files: Vec<PathBuf>,
+    /// What became of the video, when one was asked for ([`RunFiles::with_video`]).
+    pub video: Option<VideoOutcome>,
+}
+
+/// What became of a run's video.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VideoOutcome {
+    /// `motion.webm` and the still were written.
+    Written {
+        /// Frames in the video.
+        frames: usize,
+        /// Its length, s.
+        duration: f64,
+        /// The still's file name (`arm_k<N>.png`).
+        still: String,
+        /// Wall-clock time of rendering and encoding both, s.
+        seconds: f64,
+    },
+    /// This machine cannot render or encode; the run's other files are written.
+    Skipped {
+        /// Why, in one line.
+        reason: String,
+        /// The still's file name, if it could be rendered (ffmpeg is what was missing).
+        still: Option<String>,
+    },
 }
 
 impl RunFiles {
@@ -56,7 +97,17 @@ impl RunFiles {
             last_k: 0,
             extra_traces: Vec::new(),
             error: None,
+            video: None,
         }
+    }
+
+    /// Also writes `motion.webm` (the first and the last iteration side by side, each over its
+    /// ghost q_d) and `arm_k<N>.png` (a still of the last), drawn from `plant`, the model the
+    /// plant was simulated with; the page shows them. If this machine cannot render or encode,
+    /// the video is skipped (see [`Written::video`]) and the rest is written.
+    pub fn with_video(mut self, plant: Arc<Model>, options: MotionOptions) -> Self {
+        self.video = Some((plant, options));
+        self
     }
 
     /// Takes iteration `stats.k`'s trace: keeps it if it is the first, keeps it as the latest,
@@ -91,7 +142,7 @@ impl RunFiles {
         summary: &Summary<'_>,
         label: &str,
         nominal: &mut dyn NominalModel,
-    ) -> Result<Vec<PathBuf>, OutputError> {
+    ) -> Result<Written, OutputError> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
@@ -99,7 +150,10 @@ impl RunFiles {
         write_json(&summary_path, summary)?;
         let mut written = vec![summary_path];
         let Some(first) = &self.first else {
-            return Ok(written);
+            return Ok(Written {
+                files: written,
+                video: None,
+            });
         };
         let mut trace_names = vec!["trace_k1.csv".to_string(), "trace_kN.csv".to_string()];
         for (name, trace) in trace_names.iter().zip([first, &self.last]) {
@@ -111,8 +165,16 @@ impl RunFiles {
         trace_names.append(&mut self.extra_traces);
 
         let mut page_figures = Vec::new();
-        if self.options.plots {
-            let gravity = gravity_along(nominal, &self.last);
+        // The controller's model is not shared between threads: its part comes first.
+        let gravity = if self.options.plots {
+            gravity_along(nominal, &self.last)
+        } else {
+            JointSeries::default()
+        };
+        let draw_figures = || -> Result<Vec<(String, [PathBuf; 2])>, OutputError> {
+            if !self.options.plots {
+                return Ok(Vec::new());
+            }
             let data = RunData {
                 label,
                 first,
@@ -127,26 +189,113 @@ impl RunFiles {
                 .par_iter()
                 .map(|f| plots::write_figure(&self.dir, f))
                 .collect();
-            for (figure, [png, svg]) in figures.iter().zip(drawn?) {
-                page_figures.push(PageFigure {
-                    png: file_name(&png),
-                    svg: file_name(&svg),
-                    caption: figure.title.clone(),
-                });
-                written.extend([png, svg]);
-            }
+            Ok(figures
+                .iter()
+                .map(|f| f.title.clone())
+                .zip(drawn?)
+                .collect())
+        };
+        // The video renders on one thread while the figures draw on the others.
+        let (figures, video) = rayon::join(draw_figures, || {
+            self.video
+                .as_ref()
+                .map(|(model, options)| self.write_motion(first, model, options))
+                .transpose()
+        });
+        for (caption, [png, svg]) in figures? {
+            page_figures.push(PageFigure {
+                png: file_name(&png),
+                svg: file_name(&svg),
+                caption,
+            });
+            written.extend([png, svg]);
         }
+        let video = video?;
+        match &video {
+            Some(VideoOutcome::Written { still, .. }) => {
+                written.extend([self.dir.join(VIDEO_FILE), self.dir.join(still)]);
+            }
+            Some(VideoOutcome::Skipped {
+                still: Some(still), ..
+            }) => written.push(self.dir.join(still)),
+            _ => {}
+        }
+        let page_video = video.as_ref().map(|v| match v {
+            VideoOutcome::Written {
+                duration, still, ..
+            } => PageVideo::Written {
+                file: VIDEO_FILE.to_string(),
+                still: still.clone(),
+                duration: *duration,
+                last_k: self.last_k,
+            },
+            VideoOutcome::Skipped { reason, still } => PageVideo::Skipped {
+                reason: reason.clone(),
+                still: still.clone(),
+            },
+        });
 
         let page = Page {
             label,
             figures: &page_figures,
             plots_skipped: !self.options.plots,
             traces: &trace_names,
+            video: page_video,
         };
         let index = self.dir.join("index.html");
         write_text(&index, &html::render(summary, &page))?;
         written.push(index);
-        Ok(written)
+        Ok(Written {
+            files: written,
+            video,
+        })
+    }
+
+    /// Renders `motion.webm` (the first and the last iteration) and the still of the last;
+    /// a machine that cannot render or encode gives [`VideoOutcome::Skipped`].
+    fn write_motion(
+        &self,
+        first: &Trace,
+        model: &Arc<Model>,
+        options: &MotionOptions,
+    ) -> Result<VideoOutcome, OutputError> {
+        let started = Instant::now();
+        let last_title = format!("last iteration, k = {}", self.last_k);
+        let replays = [
+            Replay::of_trace("first iteration, k = 1", first),
+            Replay::of_trace(last_title, &self.last),
+        ];
+        let video_path = self.dir.join(VIDEO_FILE);
+        let still = format!("arm_k{}.png", self.last_k);
+        let failed = |path: PathBuf, e: MotionError| OutputError::Motion {
+            path,
+            source: Box::new(e),
+        };
+        // The still needs only the renderer, the video ffmpeg as well: without ffmpeg the page
+        // still shows the still.
+        match motion::write_still(model, &replays[1], &self.dir.join(&still), options) {
+            Ok(()) => {}
+            Err(e) if e.is_unavailable() => {
+                return Ok(VideoOutcome::Skipped {
+                    reason: e.to_string(),
+                    still: None,
+                })
+            }
+            Err(e) => return Err(failed(self.dir.join(&still), e)),
+        }
+        match motion::write_video(model, &replays, &video_path, options) {
+            Ok(info) => Ok(VideoOutcome::Written {
+                frames: info.frames,
+                duration: info.duration,
+                still,
+                seconds: started.elapsed().as_secs_f64(),
+            }),
+            Err(e) if e.is_unavailable() => Ok(VideoOutcome::Skipped {
+                reason: e.to_string(),
+                still: Some(still),
+            }),
+            Err(e) => Err(failed(video_path, e)),
+        }
     }
 }
 

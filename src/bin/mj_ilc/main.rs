@@ -18,6 +18,7 @@ mod chain;
 mod conditions;
 mod laws;
 mod progress;
+mod render;
 mod robustness;
 mod run;
 mod scenario_args;
@@ -78,6 +79,10 @@ enum Command {
     /// Parameter sweeps: `plan` lists the cases of a sweep file, `run` runs them (all, or one
     /// array task's share) into one folder, `merge` joins them into one table and figure.
     Sweep(sweep::SweepArgs),
+    /// Draws the arm moving along traces a run wrote (trace_k1.csv, trace_kN.csv): a WebM video
+    /// of them side by side, each over a translucent ghost at the desired q_d, or a PNG still;
+    /// rendered headless by MuJoCo from the MJCF given.
+    Render(render::RenderArgs),
     /// Prints the chain description of an MJCF arm as JSON (bodies, joints, masses, centres of
     /// mass, inertia tensors, as MuJoCo compiled them), to use as `nominal.model` without MuJoCo's
     /// compiler.
@@ -168,6 +173,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => bench::bench(args),
         Some(Command::Chain(args)) => chain::chain(args),
         Some(Command::Sweep(args)) => sweep::sweep(args),
+        Some(Command::Render(args)) => render::render(args),
     });
     // Output the reader closed (`| head`) is not an error; output that could not be written is,
     // reported once everything else is done (the files are written by then).

@@ -6,7 +6,8 @@ use clap::Args;
 
 use mj_ilc::experiment::{self, Status};
 use mj_ilc::plant::{load_arm_model, BUILTIN_MODEL_NAME};
-use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
+use mj_ilc::report::motion::MotionOptions;
+use mj_ilc::report::{self, OutputOptions, RunFiles, Summary, VideoOutcome, VIDEO_FILE};
 use mj_ilc::scenario::{Scenario, ValidScenario};
 use mj_ilc::studies::compare::CHECKPOINTS;
 use mj_ilc::study::{self, DhatCheck};
@@ -41,6 +42,14 @@ pub struct RunArgs {
     /// dhat_error
     #[arg(long, value_name = "WHEN", value_enum, default_value_t = DhatCheck::default())]
     dhat_check: DhatCheck,
+
+    /// Also show the arm moving: motion.webm (the first and the last iteration side by side,
+    /// each over a translucent ghost at the desired q_d, 30 frames per second of simulated time,
+    /// rendered headless by MuJoCo from the plant's MJCF and encoded by ffmpeg) and
+    /// arm_k<N>.png, a still of the last; both on the report page. Skipped, with a one-line
+    /// reason, on a machine without EGL or ffmpeg
+    #[arg(long)]
+    video: bool,
 
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -105,6 +114,9 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         trace_every: args.trace_every,
     };
     let mut files = RunFiles::new(set.dir(), options);
+    if args.video {
+        files = files.with_video(model.clone(), MotionOptions::default());
+    }
     let progress = Progress::new(scenario.iterations, "iteration");
     outln!("{}", report::table_header(model.nv(), limited));
     let n = scenario.iterations;
@@ -121,7 +133,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         errln!("warning: {w}");
     }
     let summary = Summary::new(&scenario, model_name, &result);
-    files
+    let written = files
         .finish(
             &summary,
             &label,
@@ -131,6 +143,22 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
                 .as_mut(),
         )
         .map_err(Failure::output)?;
+    match written.video {
+        Some(VideoOutcome::Written {
+            frames,
+            duration,
+            still,
+            seconds,
+        }) => outln!(
+            "video: {VIDEO_FILE} ({frames} frames, {duration:.2} s) and {still}, rendered and \
+             encoded in {seconds:.1} s"
+        ),
+        Some(VideoOutcome::Skipped { reason, still }) => match still {
+            Some(still) => errln!("video skipped (the still {still} is written): {reason}"),
+            None => errln!("video skipped: {reason}"),
+        },
+        None => {}
+    }
     let outcome = &result.outcome;
     if let Some((k, e)) = outcome.best() {
         outln!("smallest RMS error {e:.5e} rad at k = {k}");

@@ -1,0 +1,182 @@
+//! `mj_ilc render`: the arm moving along traces a run wrote, as a video or a still.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::Args;
+
+use mj_ilc::mujoco::Model;
+use mj_ilc::plant::{BUILTIN_MODEL_NAME, BUILTIN_MODEL_XML};
+use mj_ilc::report::motion::{self, MotionError, MotionOptions, Replay};
+use mj_ilc::report::trace_csv::{read_trace_csv, TraceFile};
+
+use crate::scenario_args::positive_count;
+use crate::Failure;
+
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Trace files a run wrote (trace_k1.csv, trace_kN.csv, …): a video shows them side by side,
+    /// a still shows one
+    #[arg(value_name = "TRACE.csv", required = true)]
+    traces: Vec<PathBuf>,
+
+    /// The MJCF the arm is drawn from (the run's plant) [default: the built-in arm of section 4,
+    /// models/two_link.xml]
+    #[arg(long, value_name = "PATH")]
+    model: Option<PathBuf>,
+
+    /// Output file: .webm for a video (VP8, encoded by ffmpeg), .png for a still (four instants
+    /// of the trace, from its start to its end)
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+
+    /// Width of one panel, pixels (even, 16 to 4096)
+    #[arg(long, value_name = "PIXELS", default_value_t = MotionOptions::default().width)]
+    width: u32,
+
+    /// Height, pixels (even, 16 to 4096)
+    #[arg(long, value_name = "PIXELS", default_value_t = MotionOptions::default().height)]
+    height: u32,
+
+    /// Draw the arm alone, without the translucent ghost at the desired q_d
+    #[arg(long)]
+    no_ghost: bool,
+
+    /// Leave out the caption (trace, time, ghost) in each panel's corner
+    #[arg(long)]
+    no_caption: bool,
+
+    /// Frames per second of simulated time (1 to 240)
+    #[arg(long, value_name = "FPS", default_value_t = 30, value_parser = positive_count)]
+    fps: usize,
+}
+
+/// What the output file's extension asks for.
+enum Output {
+    Video,
+    Still,
+}
+
+pub fn render(args: &RenderArgs) -> Result<(), Failure> {
+    let output = match args.out.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("webm") => Output::Video,
+        Some(e) if e.eq_ignore_ascii_case("png") => Output::Still,
+        _ => {
+            return Err(Failure::input(format!(
+                "--out {}: expected a .webm (video) or .png (still) file name",
+                args.out.display()
+            )))
+        }
+    };
+    if matches!(output, Output::Still) && args.traces.len() != 1 {
+        return Err(Failure::input(format!(
+            "--out {}: a still shows one trace, not {}; give one, or a .webm for a video of all",
+            args.out.display(),
+            args.traces.len()
+        )));
+    }
+    for (what, v) in [("--width", args.width), ("--height", args.height)] {
+        if !(16..=4096).contains(&v) || v % 2 != 0 {
+            return Err(Failure::input(format!(
+                "{what} {v}: expected an even number of pixels from 16 to 4096"
+            )));
+        }
+    }
+    let fps = u32::try_from(args.fps)
+        .ok()
+        .filter(|f| (1..=240).contains(f))
+        .ok_or_else(|| {
+            Failure::input(format!(
+                "--fps {}: expected 1 to 240 frames per second",
+                args.fps
+            ))
+        })?;
+    let (model, model_name) = match &args.model {
+        Some(p) => (
+            Model::from_xml_file(p).map_err(Failure::input)?,
+            p.display().to_string(),
+        ),
+        None => (
+            Model::from_xml_str("two_link.xml", BUILTIN_MODEL_XML).map_err(Failure::input)?,
+            BUILTIN_MODEL_NAME.to_string(),
+        ),
+    };
+    let model = Arc::new(model);
+    let traces: Vec<TraceFile> = args
+        .traces
+        .iter()
+        .map(|p| read_trace_csv(p).map_err(Failure::input))
+        .collect::<Result<_, _>>()?;
+    for (path, trace) in args.traces.iter().zip(&traces) {
+        if trace.joints() != model.nq() {
+            return Err(Failure::input(format!(
+                "{}: a trace of {} joints, but the model {model_name} has {} (nq); give the \
+                 run's plant with --model",
+                path.display(),
+                trace.joints(),
+                model.nq()
+            )));
+        }
+    }
+    let replays: Vec<Replay<'_>> = args
+        .traces
+        .iter()
+        .zip(&traces)
+        .map(|(path, t)| Replay {
+            title: file_name(path),
+            t: &t.t,
+            q: &t.q,
+            q_desired: &t.q_desired,
+        })
+        .collect();
+    let options = MotionOptions {
+        width: args.width,
+        height: args.height,
+        fps,
+        ghost: !args.no_ghost,
+        caption: !args.no_caption,
+        ..MotionOptions::default()
+    };
+    let started = Instant::now();
+    let made = match output {
+        Output::Video => motion::write_video(&model, &replays, &args.out, &options).map(|info| {
+            format!(
+                "wrote {} ({} frames, {:.2} s, {} panel{})",
+                args.out.display(),
+                info.frames,
+                info.duration,
+                replays.len(),
+                if replays.len() == 1 { "" } else { "s" }
+            )
+        }),
+        Output::Still => motion::write_still(&model, &replays[0], &args.out, &options)
+            .map(|()| format!("wrote {}", args.out.display())),
+    };
+    match made {
+        Ok(line) => {
+            outln!("{line} in {:.1} s", started.elapsed().as_secs_f64());
+            Ok(())
+        }
+        Err(e) => Err(motion_failure(e)),
+    }
+}
+
+/// A trace or model that does not fit is bad input (2); a machine that cannot render or encode,
+/// or a file that cannot be written, is a failure (1).
+fn motion_failure(e: MotionError) -> Failure {
+    match e {
+        MotionError::Joints { .. }
+        | MotionError::Empty { .. }
+        | MotionError::OutOfRange { .. }
+        | MotionError::Camera(_) => Failure::input(e),
+        e => Failure::output(e),
+    }
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name().map_or_else(
+        || p.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
