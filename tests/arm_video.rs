@@ -273,7 +273,7 @@ fn the_first_frame_is_the_arm_rendered_directly_at_q_d0() {
         ghost.qpos_mut().copy_from_slice(q0.as_slice());
         arm.forward();
         ghost.forward();
-        let caption = motion::caption("first iteration, k = 1", 0.0, true);
+        let caption = motion::caption("first iteration, k = 1", 0.0, false, true);
         let overlay = Overlay {
             ghost: Some(&mut ghost),
             caption: Some(&caption),
@@ -508,4 +508,78 @@ fn render_refuses_what_is_not_a_trace_of_its_model() {
         .filter(|n| n.to_string_lossy().starts_with('.'))
         .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+/// A full disk: ffmpeg says "Error writing trailer … No space left on device" and exits 0; the
+/// video is refused all the same (exit 1, the reason named), and neither it nor a still is left
+/// half written. The 64 KiB file system holds less than the 115 KB video of the paper's run.
+#[test]
+fn a_full_disk_leaves_no_partial_video_or_still() {
+    if !video_possible("a_full_disk_leaves_no_partial_video_or_still") {
+        return;
+    }
+    let run = paper_run();
+    let dir = tempfile::tempdir().unwrap();
+    let mounted = common::on_small_tmpfs(dir.path(), "64k", |small| {
+        let k1 = run.join("trace_k1.csv");
+        let kn = run.join("trace_kN.csv");
+        for (traces, out) in [(vec![&k1, &kn], "m.webm"), (vec![&kn], "m.png")] {
+            let target = small.join(out);
+            let mut args: Vec<&str> = vec!["render"];
+            args.extend(traces.iter().map(|p| p.to_str().unwrap()));
+            args.extend(["--out", target.to_str().unwrap()]);
+            if out.ends_with("png") {
+                // A still of four 640 × 480 panels is about 50 KB, of four 1280 × 960 ones not.
+                args.extend(["--width", "1280", "--height", "960"]);
+            }
+            let o = mj_ilc(dir.path(), &args);
+            assert_eq!(o.status.code(), Some(1), "{out}: {}", stderr(&o));
+            assert!(
+                stderr(&o).contains("No space left on device"),
+                "{}",
+                stderr(&o)
+            );
+            assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+            let left: Vec<_> = std::fs::read_dir(small).unwrap().flatten().collect();
+            assert!(left.is_empty(), "{out}: left {left:?}");
+        }
+    });
+    if !mounted {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI runs as root and mounts tmpfs"
+        );
+        eprintln!("a_full_disk_leaves_no_partial_video_or_still: NOT RUN: cannot mount a tmpfs");
+    }
+}
+
+/// stdout on a full device: the still is written, and the command says it could not report it
+/// (exit 1), as every other command does.
+#[test]
+fn render_with_stdout_on_a_full_device_writes_its_file_and_exits_1() {
+    if !video_possible("render_with_stdout_on_a_full_device_writes_its_file_and_exits_1") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("still.png");
+    let o = Command::new(common::bin())
+        .arg("render")
+        .arg(paper_run().join("trace_kN.csv"))
+        .arg("--out")
+        .arg(&out)
+        .stdout(
+            std::fs::File::options()
+                .write(true)
+                .open("/dev/full")
+                .unwrap(),
+        )
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cannot write to stdout"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(read_png(&out).0, 1280);
 }

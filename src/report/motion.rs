@@ -181,13 +181,18 @@ pub fn frame_count(duration: f64, fps: u32) -> usize {
     }
 }
 
-/// The caption of a panel: the motion's title, the time shown and, if drawn, what the ghost is.
-pub fn caption(title: &str, t: f64, ghost: bool) -> String {
-    if ghost {
-        format!("{title}\nt = {t:.2} s\nghost: desired q_d")
-    } else {
-        format!("{title}\nt = {t:.2} s")
+/// The caption of a panel: the motion's title, the time shown (`t` s from its start, and
+/// whether the recording has ended before the frame's instant: a shorter or diverged iteration
+/// held at its last finite sample) and, if drawn, what the ghost is.
+pub fn caption(title: &str, t: f64, ended: bool, ghost: bool) -> String {
+    let mut text = format!("{title}\nt = {t:.2} s");
+    if ended {
+        text.push_str(", where the recording ends");
     }
+    if ghost {
+        text.push_str("\nghost: desired q_d");
+    }
+    text
 }
 
 /// A renderer, its camera and the two states (actual and ghost) for a set of motions, and the
@@ -375,7 +380,8 @@ pub fn write_video(
     for &time in &instants {
         for (cell, (r, &n)) in replays.iter().zip(&shown).enumerate() {
             let i = r.sample_at(time, n);
-            let text = caption(&r.title, r.t[i] - r.t[0], options.ghost);
+            let ended = time > r.t[i] - r.t[0] + 1.0 / f64::from(options.fps);
+            let text = caption(&r.title, r.t[i] - r.t[0], ended, options.ghost);
             studio.draw(r, i, &text, cell)?;
         }
         video.push(&studio.canvas)?;
@@ -412,7 +418,12 @@ pub fn write_still(
     )?;
     for (cell, &time) in instants.iter().enumerate() {
         let i = replay.sample_at(time, shown[0]);
-        let text = caption(&replay.title, replay.t[i] - replay.t[0], options.ghost);
+        let text = caption(
+            &replay.title,
+            replay.t[i] - replay.t[0],
+            false,
+            options.ghost,
+        );
         studio.draw(replay, i, &text, cell)?;
     }
     let (width, height) = (2 * options.width, 2 * options.height);

@@ -205,7 +205,8 @@ impl Video {
             .take()
             .and_then(|h| h.join().ok())
             .unwrap_or_default();
-        let text = text.trim();
+        let text = text.trim().replace('\n', "; ");
+        let text = text.as_str();
         match text.char_indices().rev().nth(STDERR_TAIL) {
             Some((at, _)) => format!("…{}", &text[at..]),
             None => text.to_string(),
@@ -222,18 +223,23 @@ impl Video {
             path: self.path.clone(),
             source,
         })?;
-        if !status.success() || self.frames == 0 {
+        // At `-loglevel error` ffmpeg says nothing when all went well; what it says is an error,
+        // even with exit status 0, which it gives when writing the file's end fails ("Error
+        // writing trailer of …: No space left on device").
+        let said = self.stderr_text();
+        if !status.success() || self.frames == 0 || !said.is_empty() {
             return Err(VideoError::Encoder {
                 path: self.path.clone(),
                 status: if self.frames == 0 {
                     "no frames".into()
+                } else if status.success() {
+                    format!("{status}, with errors")
                 } else {
                     status.to_string()
                 },
-                stderr: self.stderr_text(),
+                stderr: said,
             });
         }
-        let _ = self.stderr_text();
         let tmp = self.tmp.take().ok_or_else(|| VideoError::Write {
             path: self.path.clone(),
             source: std::io::Error::other("the temporary file is gone"),
