@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::{Arc, OnceLock};
 
-use common::{mj_ilc, stderr, stdout};
+use common::{mj_ilc, read_png, stderr, stdout};
 use mj_ilc::mujoco::{Data, Model, Overlay, Renderer};
 use mj_ilc::plant::BUILTIN_MODEL_XML;
 use mj_ilc::report::motion::{self, MotionOptions, Replay};
@@ -113,16 +113,6 @@ fn panel(frame: &[u8], panels: usize, index: usize) -> Vec<u8> {
             frame[at..at + row].iter().copied()
         })
         .collect()
-}
-
-fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgb);
-    buf.truncate(info.buffer_size());
-    (info.width, info.height, buf)
 }
 
 #[test]

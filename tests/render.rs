@@ -17,6 +17,9 @@ use std::f64::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+mod common;
+
+use common::read_png;
 use mj_ilc::mujoco::{
     Camera, Data, Frame, Framing, Model, Quality, RenderError, Renderer, EGL_PACKAGES,
 };
@@ -399,16 +402,6 @@ fn write_png(frame: &Frame, path: &Path) {
     encoder.set_depth(png::BitDepth::Eight);
     let mut writer = encoder.write_header().unwrap();
     writer.write_image_data(frame.rgb()).unwrap();
-}
-
-fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgb);
-    buf.truncate(info.buffer_size());
-    (info.width, info.height, buf)
 }
 
 /// A frame written as PNG (rows top-down, as PNG wants them) reads back as the same pixels.

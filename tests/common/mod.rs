@@ -154,3 +154,14 @@ pub fn on_small_tmpfs(dir: &Path, size: &str, check: impl FnOnce(&Path)) -> bool
     }
     true
 }
+
+/// An 8-bit RGB PNG: width, height and its pixels, rows top-down.
+pub fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
