@@ -2,5 +2,6 @@
 
 pub mod conditions;
 mod dhat;
+pub mod lifted;
 
 pub use dhat::MissingTorque;

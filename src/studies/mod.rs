@@ -6,5 +6,6 @@
 pub mod bench;
 pub mod compare;
 pub mod eta_limit;
+pub mod lifted;
 pub mod robustness;
 pub mod sweep;

@@ -1,0 +1,387 @@
+//! Predict before you run: law (17)'s iteration-domain map from the lifted system of the
+//! nominal closed loop ([`crate::analysis::lifted`]), its spectral radius ρ and induced 2-norm
+//! against η, the largest η for which each is below 1, and the run the linear map predicts,
+//! beside what the tool measures (the `eta-limit` bisection over nonlinear MuJoCo runs, and the
+//! scenario's own run).
+//!
+//! The map, on the feed-forward's distance from its converged value δd̂_k = d̂_k − d̂_∞ (inputs
+//! u_0 … u_{N−1}): δd̂_{k+1} = T δd̂_k, T = (1 − α) I + diag(η) S_ℓ P_z, and the error
+//! E_k = P_e δd̂_k, with P_z, P_e the lifted maps to z = ė + σe and to e, S_ℓ the lead and α the
+//! forgetting. The first iteration starts from d̂_1 = 0, so δd̂_1 = −d̂_∞ = −(Ĝ(q_d) + d) along
+//! the reference: the whole run is predicted without simulating it.
+
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use crate::analysis::lifted::{
+    induced_norm, IterationMap, LiftedError, LinearLoop, NominalStep, Output,
+};
+use crate::control::{FeedbackForm, FeedbackLaw};
+use crate::experiment::DIVERGING_FACTOR;
+use crate::mujoco::Model;
+use crate::scenario::{Law, ValidScenario};
+use crate::study::RunError;
+
+use super::eta_limit::{self, Search};
+
+/// Lanczos steps at most for one induced norm (each one forward and one adjoint sweep).
+const LANCZOS_STEPS: usize = 150;
+
+/// Relative change of the largest Ritz value at which Lanczos stops.
+const LANCZOS_TOLERANCE: f64 = 1e-10;
+
+/// What to compute.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Options {
+    /// Leads, samples (0 and 1: the maps for which ρ is exact).
+    pub leads: Vec<usize>,
+    /// Iterations over which the predicted (and measured) run must stay bounded.
+    pub horizon: usize,
+    /// η range searched and drawn, N·m·s/rad (the largest joint's η).
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+    /// Relative width at which the bisections stop.
+    pub tolerance: f64,
+    /// Points of the ρ and norm curves against η.
+    pub points: usize,
+    /// Also measure: the `eta-limit` bisection on the scenario's plant, and the scenario's run.
+    pub measure: bool,
+}
+
+/// Why the analysis cannot be made.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LiftedStudyError {
+    /// A law or option the lifted map is not built for.
+    #[error("{0}")]
+    Unsupported(String),
+    /// The loop could not be linearised.
+    #[error(transparent)]
+    Lifted(#[from] LiftedError),
+    /// The scenario's pieces could not be built, or a measuring run could not start.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// The measuring bisection failed.
+    #[error(transparent)]
+    EtaLimit(#[from] eta_limit::EtaLimitError),
+}
+
+/// One point of the curves.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Point {
+    /// η of the largest joint, N·m·s/rad.
+    pub eta: f64,
+    /// Spectral radius of T (exact for leads 0 and 1).
+    pub rho: f64,
+    /// Induced 2-norm of T (Lanczos on TᵀT).
+    pub norm: f64,
+}
+
+/// The analysis of one lead.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Lead {
+    /// The lead, samples.
+    pub lead: usize,
+    /// Largest η with ρ < 1; `None` where no η gives ρ < 1 (lead 0: ρ = 1 for every η).
+    pub eta_max_rho: Option<f64>,
+    /// Largest η with the induced norm < 1 (monotone convergence of δd̂ in the 2-norm);
+    /// `None` where no η in the range gives it.
+    pub eta_max_norm: Option<f64>,
+    /// Largest η for which the linear map's run stays bounded over the horizon by the tool's
+    /// criterion (RMS error never above 10 times its smallest earlier value); `None` if even the
+    /// range's low end is not bounded.
+    pub eta_max_predicted: Option<f64>,
+    /// ρ, norm and the predicted growth at the scenario's η.
+    pub at_scenario_eta: AtEta,
+    /// ρ and norm against η.
+    pub curve: Vec<Point>,
+    /// What the `eta-limit` bisection measured (when measured).
+    pub measured: Option<eta_limit::Limit>,
+}
+
+/// Figures at one η.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AtEta {
+    /// η of the largest joint.
+    pub eta: f64,
+    /// Spectral radius.
+    pub rho: f64,
+    /// Induced 2-norm.
+    pub norm: f64,
+    /// The predicted run's largest growth of the RMS error over its smallest earlier value.
+    pub predicted_max_growth: f64,
+    /// The predicted RMS error, rad, of each of the scenario's iterations.
+    pub predicted_rms: Vec<f64>,
+}
+
+/// Everything `mj_ilc lifted` reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Lifted {
+    /// Joints n.
+    pub joints: usize,
+    /// Steps N per iteration (inputs N·n).
+    pub steps: usize,
+    /// What was asked.
+    pub options: Options,
+    /// One entry per lead.
+    pub leads: Vec<Lead>,
+    /// The scenario's own run, measured (its lead and η): RMS error per iteration.
+    pub measured_rms: Option<Vec<f64>>,
+    /// Seconds spent linearising.
+    pub linearise_seconds: f64,
+}
+
+/// The largest growth of `rms` over its smallest earlier value, as the runs measure it.
+fn max_growth(rms: &[f64]) -> f64 {
+    let mut low = f64::INFINITY;
+    let mut growth = 1.0f64;
+    for &r in rms {
+        if !r.is_finite() {
+            return f64::INFINITY;
+        }
+        if low.is_finite() && low > 0.0 {
+            growth = growth.max(r / low);
+        }
+        low = low.min(r);
+    }
+    growth
+}
+
+fn rms(e: &[f64]) -> f64 {
+    (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
+}
+
+/// The linear model of one scenario: the linearised loop, z's weights, η's proportions.
+struct LinearModel {
+    system: LinearLoop,
+    z: Output,
+    eta_shape: Vec<f64>,
+    forgetting: f64,
+    /// δd̂_1 = −(Ĝ(q_d) + d) on inputs 0 … N−1.
+    start: Vec<f64>,
+}
+
+impl LinearModel {
+    fn map(&self, lead: usize, eta: f64) -> IterationMap<'_> {
+        IterationMap {
+            system: &self.system,
+            z: self.z.clone(),
+            eta: self.eta_shape.iter().map(|s| s * eta).collect(),
+            lead,
+            forgetting: self.forgetting,
+        }
+    }
+
+    /// RMS error of iterations 1 … `iterations` of the linear map, stopping early once it is
+    /// beyond bounded (growth past 10³ × the criterion) or non-finite.
+    fn predicted_rms(&self, lead: usize, eta: f64, iterations: usize) -> Vec<f64> {
+        let map = self.map(lead, eta);
+        let error = Output::error(self.system.dof());
+        let mut du = self.start.clone();
+        let mut out = Vec::with_capacity(iterations);
+        let mut low = f64::INFINITY;
+        for _ in 0..iterations {
+            let r = rms(&self.system.apply(&error, &du));
+            out.push(r);
+            low = low.min(r);
+            if !r.is_finite() || r > 1e3 * DIVERGING_FACTOR * low {
+                break;
+            }
+            du = map.apply(&du);
+        }
+        out
+    }
+
+    fn bounded(&self, lead: usize, eta: f64, horizon: usize) -> bool {
+        max_growth(&self.predicted_rms(lead, eta, horizon)) <= DIVERGING_FACTOR
+    }
+
+    fn norm(&self, lead: usize, eta: f64) -> f64 {
+        induced_norm(&self.map(lead, eta), LANCZOS_STEPS, LANCZOS_TOLERANCE).0
+    }
+}
+
+/// The largest η in [low, high] for which `ok` holds, by bisection on log η, assuming `ok` holds
+/// below some η and not above it; `None` if it fails at `low`, `high` if it holds there.
+fn largest(low: f64, high: f64, tolerance: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
+    if !ok(low) {
+        return None;
+    }
+    if ok(high) {
+        return Some(high);
+    }
+    let (mut lo, mut hi) = (low, high);
+    while hi / lo > 1.0 + tolerance {
+        let mid = (lo * hi).sqrt();
+        if ok(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
+
+/// Builds the linear model of `scenario` (law (17) or Arimoto's, no Q-filter) on `model`'s
+/// joints.
+fn linear_model(
+    scenario: &ValidScenario,
+    model: &Arc<Model>,
+) -> Result<LinearModel, LiftedStudyError> {
+    let form = match scenario.learning.law {
+        Law::Paper => FeedbackForm::ModelBased,
+        Law::Arimoto => FeedbackForm::Pd,
+        other => {
+            return Err(LiftedStudyError::Unsupported(format!(
+                "learning.law = {:?}: the lifted map is built for law (17) (\"paper\") and \
+                 Arimoto's (\"arimoto\"), the laws Δ = η z",
+                other.name().as_str()
+            )))
+        }
+    };
+    if scenario.learning.qfilter_hz.is_some() {
+        return Err(LiftedStudyError::Unsupported(
+            "learning.qfilter_hz: the zero-phase Q-filter is not causal, so the iteration map \
+             is no longer block triangular; the lifted analysis leaves it out (remove the key)"
+                .into(),
+        ));
+    }
+    let nominal = scenario.nominal_model(model).map_err(RunError::from)?;
+    let n = nominal.dof();
+    let gains = scenario.gains.resolve(n).map_err(RunError::from)?;
+    let trajectory = scenario.trajectory(n).map_err(RunError::from)?;
+    let disturbance = scenario.disturbance(n).map_err(RunError::from)?;
+    let dt = scenario.dt;
+    // Checked once here, so the per-thread copies below are made from inputs known to work.
+    drop(nominal);
+    let make = || -> Result<NominalStep, LiftedError> {
+        let build = || scenario.nominal_model(model);
+        let (a, b) = (build(), build());
+        match (a, b) {
+            (Ok(a), Ok(b)) => Ok(NominalStep::new(
+                FeedbackLaw::new(form, gains.clone()),
+                a,
+                b,
+                trajectory.clone(),
+                dt,
+            )),
+            (Err(e), _) | (_, Err(e)) => Err(LiftedError::Model(e.to_string())),
+        }
+    };
+    let steps = scenario.steps();
+    let system = LinearLoop::along_reference(&make, steps)?;
+    let mut step = make()?;
+    let mut start = Vec::with_capacity(steps * n);
+    for i in 0..steps {
+        let (_, g) = step.reference_point(i);
+        let d = disturbance.at(i as f64 * dt);
+        start.extend(g.iter().zip(&d).map(|(g, d)| -(g + d)));
+    }
+    let eta = gains.eta.as_slice();
+    let top = eta.iter().copied().fold(0.0, f64::max);
+    Ok(LinearModel {
+        system,
+        z: Output::z(gains.sigma.as_slice()),
+        eta_shape: eta.iter().map(|e| e / top).collect(),
+        forgetting: scenario.learning.forgetting,
+        start,
+    })
+}
+
+/// Runs the analysis of `scenario` on `model` (its plant: the nominal model is the scenario's).
+///
+/// # Errors
+/// A law other than law (17) or Arimoto's, a Q-filter, a loop that cannot be linearised, a
+/// measuring run that cannot start.
+pub fn analyse(
+    scenario: &ValidScenario,
+    model: &Arc<Model>,
+    options: &Options,
+) -> Result<Lifted, LiftedStudyError> {
+    if let Some(&lead) = options.leads.iter().find(|&&l| l > 1) {
+        return Err(LiftedStudyError::Unsupported(format!(
+            "lead {lead}: the iteration map is block triangular, and ρ exact, for leads 0 and 1 \
+             only"
+        )));
+    }
+    let started = std::time::Instant::now();
+    let linear = linear_model(scenario, model)?;
+    let linearise_seconds = started.elapsed().as_secs_f64();
+    let eta_now = scenario
+        .gains
+        .eta
+        .resolve("gains.eta", linear.system.dof())
+        .map_err(RunError::from)?
+        .into_iter()
+        .fold(0.0, f64::max);
+    let (lo, hi, tol) = (options.low, options.high, options.tolerance);
+    let mut leads = Vec::new();
+    for &lead in &options.leads {
+        let rho = |eta: f64| linear.map(lead, eta).spectral_radius().unwrap_or(f64::NAN);
+        let eta_max_rho = if lead == 1 {
+            linear.map(lead, 1.0).rho_limit_scale()
+        } else {
+            None
+        };
+        let eta_max_norm = largest(lo, hi, tol, |eta| linear.norm(lead, eta) < 1.0);
+        let eta_max_predicted = largest(lo, hi, tol, |eta| {
+            linear.bounded(lead, eta, options.horizon)
+        });
+        let predicted_rms = linear.predicted_rms(lead, eta_now, scenario.iterations);
+        let at_scenario_eta = AtEta {
+            eta: eta_now,
+            rho: rho(eta_now),
+            norm: linear.norm(lead, eta_now),
+            predicted_max_growth: max_growth(&linear.predicted_rms(lead, eta_now, options.horizon)),
+            predicted_rms,
+        };
+        let points = options.points.max(2);
+        let curve = (0..points)
+            .map(|p| {
+                let eta = lo * (hi / lo).powf(p as f64 / (points - 1) as f64);
+                Point {
+                    eta,
+                    rho: rho(eta),
+                    norm: linear.norm(lead, eta),
+                }
+            })
+            .collect();
+        leads.push(Lead {
+            lead,
+            eta_max_rho,
+            eta_max_norm,
+            eta_max_predicted,
+            at_scenario_eta,
+            curve,
+            measured: None,
+        });
+    }
+    let mut measured_rms = None;
+    if options.measure {
+        let base = scenario
+            .with(|s| s.iterations = options.horizon)
+            .map_err(RunError::from)?;
+        let search = Search {
+            leads: options.leads.clone(),
+            low: lo,
+            high: hi,
+            tolerance: tol,
+        };
+        let limits = search.run(&base, model, &|_, _| {})?;
+        for (lead, limit) in leads.iter_mut().zip(limits) {
+            lead.measured = Some(limit);
+        }
+        let run = crate::study::run_outcome(scenario, model, &mut |_, _| {})?;
+        measured_rms = Some(run.iterations.iter().map(|s| s.rms_error).collect());
+    }
+    Ok(Lifted {
+        joints: linear.system.dof(),
+        steps: linear.system.steps(),
+        options: options.clone(),
+        leads,
+        measured_rms,
+        linearise_seconds,
+    })
+}
