@@ -193,21 +193,35 @@ impl Output {
 
 impl LinearLoop {
     /// Linearises the steps of `make()` (one per worker thread) at samples 0..`steps` along the
-    /// reference, in parallel.
+    /// reference: the nominal loop is flown once from x_d(0) with the converged feed-forward
+    /// u_i = Ĝ(q_d(t_i)) (it follows the reference up to RK4's error with the torque held), and
+    /// each step's Jacobians are taken at the state it reached, in parallel. So P is the
+    /// derivative of exactly the loop that is simulated.
     ///
     /// # Errors
-    /// A step is not finite near the reference.
+    /// The nominal loop is not finite, or a model cannot be built.
     pub fn along_reference(
         make: &(dyn Fn() -> Result<NominalStep, LiftedError> + Sync),
         steps: usize,
     ) -> Result<LinearLoop, LiftedError> {
-        let n = make()?.dof();
-        let blocks: Result<Vec<StepJacobians>, LiftedError> = (0..steps)
-            .into_par_iter()
-            .map_init(make, |step, i| {
+        let mut first = make()?;
+        let n = first.dof();
+        let (mut x, _) = first.reference_point(0);
+        let mut points = Vec::with_capacity(steps);
+        let mut next = vec![0.0; 2 * n];
+        for i in 0..steps {
+            let (_, u) = first.reference_point(i);
+            if !first.step(i, &x, &u, &mut next) {
+                return Err(LiftedError::NonFinite { sample: i });
+            }
+            points.push((std::mem::replace(&mut x, next.clone()), u));
+        }
+        let blocks: Result<Vec<StepJacobians>, LiftedError> = points
+            .par_iter()
+            .enumerate()
+            .map_init(make, |step, (i, (x, u))| {
                 let step = step.as_mut().map_err(|e| e.clone())?;
-                let (x, u) = step.reference_point(i);
-                jacobians(step, i, &x, &u)
+                jacobians(step, i, x, u)
             })
             .collect();
         let (a, b) = blocks?.into_iter().unzip();

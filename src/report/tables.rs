@@ -195,3 +195,178 @@ pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
     }
     out
 }
+
+/// `mj_ilc lifted`'s table: per lead, the largest η by ρ < 1, by the induced norm < 1, by the
+/// linear map's run staying bounded and as measured; the figures at the scenario's η; and where
+/// theory and the runs disagree, said in words.
+pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
+    use crate::studies::lifted::Lead;
+    let o = &l.options;
+    let mut out = format!(
+        "law (17)'s iteration map on {plant}: n = {} joints, N = {} steps, linearised along the \
+         reference in the nominal model ({:.2} s)\n",
+        l.joints, l.steps, l.linearise_seconds
+    );
+    let cell = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.4}"));
+    let row = |out: &mut String, what: &str, f: &dyn Fn(&Lead) -> String| {
+        let _ = write!(out, "  {}", padded(what, 52));
+        for lead in &l.leads {
+            let _ = write!(out, "{:>16}", f(lead));
+        }
+        out.push('\n');
+    };
+    let _ = write!(
+        out,
+        "largest η (N·m·s/rad, of the joint with the largest η) in [{}, {}]:\n  {}",
+        o.low,
+        o.high,
+        padded("", 52)
+    );
+    for lead in &l.leads {
+        let _ = write!(out, "{:>16}", format!("lead {}", lead.lead));
+    }
+    out.push('\n');
+    row(
+        &mut out,
+        "ρ < 1 (converges, after any transient)",
+        &|d| match (d.lead, d.eta_max_rho) {
+            (0, _) => "none (ρ = 1)".into(),
+            (_, v) => cell(v),
+        },
+    );
+    row(
+        &mut out,
+        "‖T‖₂ < 1 (d̂ converges monotonically)",
+        &|d| cell(d.eta_max_norm),
+    );
+    let bracket = |b: Option<[f64; 2]>| {
+        b.map_or("none".to_string(), |[lo, hi]| {
+            if hi.is_finite() {
+                format!("{lo:.4}–{hi:.4}")
+            } else {
+                format!("≥ {lo:.4}")
+            }
+        })
+    };
+    row(
+        &mut out,
+        &format!("linear map: bounded over {} iterations", o.horizon),
+        &|d| bracket(d.eta_max_predicted_bracket),
+    );
+    if l.leads.iter().any(|d| d.measured.is_some()) {
+        row(
+            &mut out,
+            &format!(
+                "measured: MuJoCo runs bounded over {} iterations",
+                o.horizon
+            ),
+            &|d| {
+                d.measured
+                    .as_ref()
+                    .map_or("–".into(), |m| bracket(Some([m.bounded, m.unbounded])))
+            },
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  (a–b: bounded at a, not at b; the bisections stop at {} % and probe the same η)",
+        o.tolerance * 100.0
+    );
+    if let Some(d) = l.leads.first() {
+        let _ = writeln!(out, "at the scenario's η = {}:", d.at_scenario_eta.eta);
+    }
+    row(&mut out, "ρ", &|d| format!("{:.6}", d.at_scenario_eta.rho));
+    row(&mut out, "‖T‖₂ (Lanczos)", &|d| {
+        format!("{:.6}", d.at_scenario_eta.norm)
+    });
+    row(
+        &mut out,
+        &format!("linear map: largest growth over {} iterations", o.horizon),
+        &|d| format!("{:.4}", d.at_scenario_eta.predicted_max_growth),
+    );
+    let k_last = l
+        .leads
+        .first()
+        .map_or(0, |d| d.at_scenario_eta.predicted_rms.len());
+    let ks: &[usize] = match k_last {
+        0 => &[],
+        1 => &[1],
+        _ => &[1, k_last],
+    };
+    for &k in ks {
+        row(
+            &mut out,
+            &format!("linear map: RMS error at k = {k}, rad"),
+            &|d| {
+                d.at_scenario_eta
+                    .predicted_rms
+                    .get(k - 1)
+                    .map_or("–".into(), |v| format!("{v:.5e}"))
+            },
+        );
+    }
+    if let Some(m) = &l.measured_rms {
+        let _ = writeln!(
+            out,
+            "measured, the scenario's own run (its lead): RMS error {:.5e} rad at k = 1, {:.5e} at k = {}",
+            m.first().copied().unwrap_or(f64::NAN),
+            m.last().copied().unwrap_or(f64::NAN),
+            m.len()
+        );
+    }
+    for d in &l.leads {
+        for line in disagreements(d) {
+            let _ = writeln!(out, "lead {}: {line}", d.lead);
+        }
+    }
+    out
+}
+
+/// Where the lifted analysis and the measured limit disagree, and why, in words.
+fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
+    let mut out = Vec::new();
+    let measured = d.measured.as_ref().map(|m| m.bounded);
+    if d.lead == 0 {
+        out.push(
+            "ρ = 1 for every η: input i is updated from z(t_i), which only earlier inputs move, \
+             so the map is I plus a strictly lower triangular part. No η converges in the \
+             limit; a run's fate is its transient, which the linear map's run predicts"
+                .into(),
+        );
+    }
+    if let (Some(rho), Some(m)) = (d.eta_max_rho, measured) {
+        if rho > 1.5 * m {
+            out.push(format!(
+                "ρ < 1 up to η = {rho:.1}, yet the runs are bounded only up to {m:.2}: between, \
+                 the error converges only after growing more than {}-fold (‖T‖ > 1), which the \
+                 tool counts as not bounded",
+                crate::experiment::DIVERGING_FACTOR
+            ));
+        }
+    }
+    if let (Some(norm), Some(m)) = (d.eta_max_norm, measured) {
+        if norm < m {
+            out.push(format!(
+                "‖T‖ < 1 (monotone convergence of d̂) up to η = {norm:.2}, a sufficient \
+                 condition: from there to {m:.2} the error grows for a while, less than 10-fold"
+            ));
+        }
+    }
+    if let (Some([p, p_hi]), Some(m)) = (d.eta_max_predicted_bracket, d.measured.as_ref()) {
+        if p == m.bounded && p_hi == m.unbounded {
+            out.push(format!(
+                "the linear map's run and the MuJoCo runs change from bounded to not between the \
+                 same two probes, η = {p:.4} and {p_hi:.4}: the plant behaves as its \
+                 linearisation along the reference"
+            ));
+        } else {
+            out.push(format!(
+                "the linear map's run is bounded up to η = {p:.4}, the MuJoCo runs up to {:.4} \
+                 ({:+.1} %)",
+                m.bounded,
+                (p / m.bounded - 1.0) * 100.0
+            ));
+        }
+    }
+    out
+}

@@ -86,13 +86,17 @@ pub struct Lead {
     pub lead: usize,
     /// Largest η with ρ < 1; `None` where no η gives ρ < 1 (lead 0: ρ = 1 for every η).
     pub eta_max_rho: Option<f64>,
-    /// Largest η with the induced norm < 1 (monotone convergence of δd̂ in the 2-norm);
+    /// Largest η found with the induced norm < 1 (monotone convergence of δd̂ in the 2-norm);
     /// `None` where no η in the range gives it.
     pub eta_max_norm: Option<f64>,
-    /// Largest η for which the linear map's run stays bounded over the horizon by the tool's
-    /// criterion (RMS error never above 10 times its smallest earlier value); `None` if even the
-    /// range's low end is not bounded.
+    /// The bisection's bracket of that limit: [largest η found below 1, smallest found not].
+    pub eta_max_norm_bracket: Option<[f64; 2]>,
+    /// Largest η found for which the linear map's run stays bounded over the horizon by the
+    /// tool's criterion (RMS error never above 10 times its smallest earlier value); `None` if
+    /// even the range's low end is not bounded.
     pub eta_max_predicted: Option<f64>,
+    /// The bisection's bracket of that limit, probed at the same η as `eta-limit` probes.
+    pub eta_max_predicted_bracket: Option<[f64; 2]>,
     /// ρ, norm and the predicted growth at the scenario's η.
     pub at_scenario_eta: AtEta,
     /// ρ and norm against η.
@@ -203,14 +207,16 @@ impl LinearModel {
     }
 }
 
-/// The largest η in [low, high] for which `ok` holds, by bisection on log η, assuming `ok` holds
-/// below some η and not above it; `None` if it fails at `low`, `high` if it holds there.
-fn largest(low: f64, high: f64, tolerance: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
+/// The largest η in [low, high] for which `ok` holds, by bisection on log η (the same probes as
+/// `eta-limit`'s), assuming `ok` holds below some η and not above it: the bracket [largest η
+/// found to hold, smallest found not to] (the upper end infinite if it holds at `high`); `None`
+/// if it fails at `low`.
+fn largest(low: f64, high: f64, tolerance: f64, ok: impl Fn(f64) -> bool) -> Option<[f64; 2]> {
     if !ok(low) {
         return None;
     }
     if ok(high) {
-        return Some(high);
+        return Some([high, f64::INFINITY]);
     }
     let (mut lo, mut hi) = (low, high);
     while hi / lo > 1.0 + tolerance {
@@ -221,15 +227,19 @@ fn largest(low: f64, high: f64, tolerance: f64, ok: impl Fn(f64) -> bool) -> Opt
             hi = mid;
         }
     }
-    Some(lo)
+    Some([lo, hi])
 }
 
-/// Builds the linear model of `scenario` (law (17) or Arimoto's, no Q-filter) on `model`'s
-/// joints.
-fn linear_model(
+/// A factory of the nominal closed loop's step for `scenario` on `model`'s joints (law (17) or
+/// Arimoto's form, the scenario's gains, trajectory and nominal model; no Q-filter), for
+/// [`LinearLoop::along_reference`] and checks.
+///
+/// # Errors
+/// A law the lifted map is not built for, a Q-filter, pieces that do not fit the model.
+pub fn nominal_step_factory(
     scenario: &ValidScenario,
     model: &Arc<Model>,
-) -> Result<LinearModel, LiftedStudyError> {
+) -> Result<impl Fn() -> Result<NominalStep, LiftedError> + Sync, LiftedStudyError> {
     let form = match scenario.learning.law {
         Law::Paper => FeedbackForm::ModelBased,
         Law::Arimoto => FeedbackForm::Pd,
@@ -248,28 +258,40 @@ fn linear_model(
                 .into(),
         ));
     }
+    let n = scenario.nominal_model(model).map_err(RunError::from)?.dof();
+    let gains = scenario.gains.resolve(n).map_err(RunError::from)?;
+    let trajectory = scenario.trajectory(n).map_err(RunError::from)?;
+    let dt = scenario.dt;
+    let scenario = scenario.clone();
+    let model = model.clone();
+    Ok(move || {
+        let build = || {
+            scenario
+                .nominal_model(&model)
+                .map_err(|e| LiftedError::Model(e.to_string()))
+        };
+        Ok(NominalStep::new(
+            FeedbackLaw::new(form, gains.clone()),
+            build()?,
+            build()?,
+            trajectory.clone(),
+            dt,
+        ))
+    })
+}
+
+/// Builds the linear model of `scenario` (law (17) or Arimoto's, no Q-filter) on `model`'s
+/// joints.
+fn linear_model(
+    scenario: &ValidScenario,
+    model: &Arc<Model>,
+) -> Result<LinearModel, LiftedStudyError> {
+    let make = nominal_step_factory(scenario, model)?;
     let nominal = scenario.nominal_model(model).map_err(RunError::from)?;
     let n = nominal.dof();
     let gains = scenario.gains.resolve(n).map_err(RunError::from)?;
-    let trajectory = scenario.trajectory(n).map_err(RunError::from)?;
     let disturbance = scenario.disturbance(n).map_err(RunError::from)?;
     let dt = scenario.dt;
-    // Checked once here, so the per-thread copies below are made from inputs known to work.
-    drop(nominal);
-    let make = || -> Result<NominalStep, LiftedError> {
-        let build = || scenario.nominal_model(model);
-        let (a, b) = (build(), build());
-        match (a, b) {
-            (Ok(a), Ok(b)) => Ok(NominalStep::new(
-                FeedbackLaw::new(form, gains.clone()),
-                a,
-                b,
-                trajectory.clone(),
-                dt,
-            )),
-            (Err(e), _) | (_, Err(e)) => Err(LiftedError::Model(e.to_string())),
-        }
-    };
     let steps = scenario.steps();
     let system = LinearLoop::along_reference(&make, steps)?;
     let mut step = make()?;
@@ -325,8 +347,8 @@ pub fn analyse(
         } else {
             None
         };
-        let eta_max_norm = largest(lo, hi, tol, |eta| linear.norm(lead, eta) < 1.0);
-        let eta_max_predicted = largest(lo, hi, tol, |eta| {
+        let norm_bracket = largest(lo, hi, tol, |eta| linear.norm(lead, eta) < 1.0);
+        let predicted_bracket = largest(lo, hi, tol, |eta| {
             linear.bounded(lead, eta, options.horizon)
         });
         let predicted_rms = linear.predicted_rms(lead, eta_now, scenario.iterations);
@@ -351,8 +373,10 @@ pub fn analyse(
         leads.push(Lead {
             lead,
             eta_max_rho,
-            eta_max_norm,
-            eta_max_predicted,
+            eta_max_norm: norm_bracket.map(|b| b[0]),
+            eta_max_norm_bracket: norm_bracket,
+            eta_max_predicted: predicted_bracket.map(|b| b[0]),
+            eta_max_predicted_bracket: predicted_bracket,
             at_scenario_eta,
             curve,
             measured: None,

@@ -17,6 +17,7 @@ mod bench_sweep;
 mod chain;
 mod conditions;
 mod laws;
+mod lifted;
 mod progress;
 mod render;
 mod robustness;
@@ -66,6 +67,12 @@ enum Command {
     /// 1000 iterations), for each lead; writes eta_limit.json.
     #[command(allow_negative_numbers = true)]
     EtaLimit(laws::EtaLimitArgs),
+    /// Predicts before running: law (17)'s iteration map from the lifted system (the closed loop
+    /// linearised along the reference in the nominal model), its spectral radius and induced
+    /// 2-norm against η, the largest η for which each is below 1 and for which the linear map's
+    /// run stays bounded, beside the measured η limits; writes lifted.json and lifted.png/.svg.
+    #[command(allow_negative_numbers = true)]
+    Lifted(lifted::LiftedArgs),
     /// Computes the constants of the paper's Theorem (β1, β2, C_m, g_m, l_g, l_m, l_d, V_m,
     /// l_u, ψ) from the controller's model and the scenario, and checks its four conditions for
     /// the scenario's gains, beside the constants the paper states.
@@ -169,6 +176,7 @@ fn main() -> ExitCode {
         Some(Command::Robustness(args)) => robustness::robustness(args),
         Some(Command::Compare(args)) => laws::compare(args),
         Some(Command::EtaLimit(args)) => laws::eta_limit(args),
+        Some(Command::Lifted(args)) => lifted::lifted(args),
         Some(Command::Conditions(args)) => conditions::conditions(args),
         Some(Command::Bench(args)) => bench::bench(args),
         Some(Command::Chain(args)) => chain::chain(args),

@@ -404,3 +404,74 @@ pub fn rms_comparison(name: &str, title: String, runs: &[(String, Vec<f64>)]) ->
         }],
     }
 }
+
+/// One lead's curves for [`lifted_figure`]: the lead, (η, ρ, norm) points, and the measured
+/// η limit (the largest η the runs found bounded), if measured.
+pub type LiftedCurve = (usize, Vec<(f64, f64, f64)>, Option<f64>);
+
+/// ρ and the induced norm of law (17)'s iteration map against η (log10 η on the x axis), one
+/// curve per lead, with the line 1 and each lead's measured η limit as a vertical line.
+pub fn lifted_figure(name: &str, title: String, leads: &[LiftedCurve]) -> Figure {
+    let x = |eta: f64| eta.log10();
+    let values: Vec<f64> = leads
+        .iter()
+        .flat_map(|(_, points, _)| points.iter().flat_map(|p| [p.1, p.2]))
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .collect();
+    let lo = values.iter().copied().fold(1.0, f64::min);
+    let hi = values.iter().copied().fold(1.0, f64::max);
+    let xs: Vec<f64> = leads
+        .iter()
+        .flat_map(|(_, p, _)| p.iter().map(|q| x(q.0)))
+        .collect();
+    let x0 = xs.iter().copied().fold(f64::INFINITY, f64::min);
+    let x1 = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let panel = |label: &str, pick: fn(&(f64, f64, f64)) -> f64| {
+        let mut series: Vec<Series> = leads
+            .iter()
+            .enumerate()
+            .map(|(k, (lead, points, _))| Series {
+                label: format!("lead {lead}"),
+                color: PALETTE[k % PALETTE.len()],
+                points: points.iter().map(|p| (x(p.0), pick(p))).collect(),
+                markers: true,
+                width: 2,
+            })
+            .collect();
+        series.push(Series {
+            label: "1".into(),
+            color: WIDE,
+            points: vec![(x0, 1.0), (x1, 1.0)],
+            markers: false,
+            width: 1,
+        });
+        for (k, (lead, _, measured)) in leads.iter().enumerate() {
+            if let Some(m) = measured {
+                series.push(Series {
+                    label: format!("measured η limit, lead {lead}"),
+                    color: PALETTE[(k + 2) % PALETTE.len()],
+                    points: vec![(x(*m), lo * 0.95), (x(*m), hi * 1.05)],
+                    markers: false,
+                    width: 2,
+                });
+            }
+        }
+        Panel {
+            caption: label.to_string(),
+            y_label: format!("{label} (log scale)"),
+            log_y: true,
+            legend: Legend::UpperRight,
+            series,
+        }
+    };
+    Figure {
+        name: name.to_string(),
+        title,
+        x_label: "log10 η (η of the largest joint, N·m·s/rad)".into(),
+        x_ticks: Vec::new(),
+        panels: vec![
+            panel("spectral radius ρ", |p| p.1),
+            panel("induced 2-norm", |p| p.2),
+        ],
+    }
+}

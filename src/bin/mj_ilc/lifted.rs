@@ -1,0 +1,152 @@
+//! `mj_ilc lifted`: law (17)'s iteration map from the lifted system, ρ and the induced norm
+//! against η, the η limits they predict, beside the measured ones.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use mj_ilc::plant::load_arm_model;
+use mj_ilc::report::{self, plots};
+use mj_ilc::studies::eta_limit::MIN_TOLERANCE;
+use mj_ilc::studies::lifted::{self, LiftedStudyError, Options};
+use mj_ilc::text::number;
+
+use crate::scenario_args::positive_count;
+use crate::{commit, result_set, validated, with_flags, Failure, ScenarioArgs};
+
+#[derive(Debug, Args)]
+pub struct LiftedArgs {
+    /// Leads to analyse (comma-separated samples: 0 and 1, for which the map is block
+    /// triangular and ρ exact) [default: 0,1]
+    #[arg(long, value_name = "LEADS", value_delimiter = ',', default_values_t = [0usize, 1])]
+    leads: Vec<usize>,
+
+    /// Iterations over which the linear map's run, and the measured runs, must stay bounded
+    #[arg(long, value_name = "N", default_value_t = 1000, value_parser = positive_count)]
+    horizon: usize,
+
+    /// Lower end of the η range searched and drawn, N·m·s/rad
+    #[arg(long, value_name = "ETA", default_value_t = 0.1)]
+    low: f64,
+
+    /// Upper end of the η range, N·m·s/rad; the measured search needs it unbounded
+    #[arg(long, value_name = "ETA", default_value_t = 1000.0)]
+    high: f64,
+
+    /// Stop the bisections when high/low is below 1 + this
+    #[arg(long, value_name = "REL", default_value_t = 0.01)]
+    tolerance: f64,
+
+    /// Points of the ρ and norm curves against η
+    #[arg(long, value_name = "N", default_value_t = 13, value_parser = positive_count)]
+    points: usize,
+
+    /// Skip the measurements (the eta-limit bisection over MuJoCo runs of --horizon iterations,
+    /// about a minute on the paper's arm, and the scenario's own run)
+    #[arg(long)]
+    no_measure: bool,
+
+    /// Print lifted.json's content to stdout instead of the table
+    #[arg(long)]
+    json: bool,
+
+    /// Plant MJCF file [default: the scenario's]
+    #[arg(long, value_name = "PATH")]
+    model: Option<PathBuf>,
+
+    /// Folder for lifted.json and lifted.png/.svg; written whole or not at all
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    out: PathBuf,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
+    let ok = |v: f64| v.is_finite() && v > 0.0;
+    let range_ok = ok(args.low) && ok(args.high) && args.low < args.high;
+    if !(range_ok && args.tolerance.is_finite() && args.tolerance >= MIN_TOLERANCE) {
+        return Err(Failure::input(format!(
+            "--low {} --high {} --tolerance {}: expected finite numbers with 0 < low < high and \
+             a tolerance of at least {}",
+            number(args.low),
+            number(args.high),
+            number(args.tolerance),
+            number(MIN_TOLERANCE)
+        )));
+    }
+    if let Some(lead) = args.leads.iter().find(|&&l| l > 1) {
+        return Err(Failure::input(format!(
+            "--leads {lead}: expected 0 or 1 (the leads for which law (17)'s map is block \
+             triangular, so that ρ is exact)"
+        )));
+    }
+    let scenario = validated(
+        &args.scenario,
+        with_flags(&args.scenario, args.model.as_deref())?,
+    )?;
+    let model =
+        load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    let options = Options {
+        leads: args.leads.clone(),
+        horizon: args.horizon,
+        low: args.low,
+        high: args.high,
+        tolerance: args.tolerance,
+        points: args.points.max(2),
+        measure: !args.no_measure,
+    };
+    let set = result_set(&args.out)?;
+    if options.measure {
+        errln!(
+            "measuring: the eta-limit bisection over {}-iteration MuJoCo runs (--no-measure skips it)",
+            args.horizon
+        );
+    }
+    let result = lifted::analyse(&scenario, &model, &options).map_err(|e| match e {
+        LiftedStudyError::Unsupported(_) | LiftedStudyError::Run(_) => Failure::input(e),
+        LiftedStudyError::EtaLimit(e) => Failure::input(format!("{e} (--low, --high)")),
+        other => Failure::output(other),
+    })?;
+    let plant = scenario.plant.model.as_ref().map_or_else(
+        || "the built-in two-link arm".to_string(),
+        |p| p.display().to_string(),
+    );
+    let path = report::write_study_json(set.dir(), "lifted.json", &scenario, &result)
+        .map_err(Failure::output)?;
+    if args.json {
+        let text = std::fs::read_to_string(&path).map_err(Failure::output)?;
+        outp!("{text}");
+    } else {
+        outp!("{}", report::tables::lifted_text(&plant, &result));
+    }
+    let curves: Vec<plots::LiftedCurve> = result
+        .leads
+        .iter()
+        .map(|l| {
+            (
+                l.lead,
+                l.curve.iter().map(|p| (p.eta, p.rho, p.norm)).collect(),
+                l.measured.as_ref().map(|m| m.bounded),
+            )
+        })
+        .collect();
+    let figure = plots::lifted_figure(
+        "lifted",
+        format!("Law (17)'s iteration map against η ({plant})"),
+        &curves,
+    );
+    plots::write_figure(set.dir(), &figure).map_err(Failure::output)?;
+    if args.json {
+        // stdout holds the JSON alone.
+        let target = set.target().to_path_buf();
+        set.commit().map_err(Failure::output)?;
+        errln!(
+            "wrote lifted.json and lifted.png/.svg to {}",
+            target.display()
+        );
+        Ok(())
+    } else {
+        commit(set)
+    }
+}

@@ -1,0 +1,302 @@
+//! The lifted system (issue 15): the matrix-free products against a dense finite-difference P
+//! of the nonlinear loop; the adjoint against the transpose; the induced norm and ρ against a
+//! dense SVD and eigen-decomposition of the iteration map on a short horizon; and the η limits
+//! the analysis predicts against what MuJoCo runs show.
+
+mod common;
+
+use std::sync::Arc;
+
+use mj_ilc::analysis::lifted::{induced_norm, simulate_outputs, IterationMap, LinearLoop, Output};
+use mj_ilc::mujoco::Model;
+use mj_ilc::plant::load_arm_model;
+use mj_ilc::scenario::{PerJoint, Scenario, ValidScenario};
+use mj_ilc::studies::lifted::{analyse, nominal_step_factory, Options};
+
+/// The paper's scenario over `duration` s.
+fn paper(duration: f64) -> (ValidScenario, Arc<Model>) {
+    let mut s = Scenario::default();
+    s.trajectory.duration = duration;
+    let s = s.validate().unwrap();
+    let model = load_arm_model(None, s.dt).unwrap();
+    (s, model)
+}
+
+fn linear(s: &ValidScenario, model: &Arc<Model>) -> LinearLoop {
+    let make = nominal_step_factory(s, model).unwrap();
+    LinearLoop::along_reference(&make, s.steps()).unwrap()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// A fixed pseudo-random vector of `len` entries in [-1, 1].
+fn vector(len: usize, seed: u64) -> Vec<f64> {
+    (0..len as u64)
+        .map(|k| {
+            let x = (k.wrapping_mul(6364136223846793005) ^ seed).wrapping_mul(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        })
+        .collect()
+}
+
+/// Every column of P (to e and to z) from the forward sweep equals the nonlinear loop's response
+/// to a ±h impulse of d̂ at that sample (central differences), on N = 50 samples. Tolerance
+/// 1e-6 of the largest entry: the per-step Jacobians are central differences too (error of
+/// order 1e-10), and the loop's response to a 1e-3 N·m impulse is linear to about h² relative
+/// (measured worst: a few 1e-9).
+#[test]
+fn matrix_free_products_equal_a_dense_finite_difference_p() {
+    let (s, model) = paper(0.05);
+    let system = linear(&s, &model);
+    let steps = system.steps();
+    assert_eq!(steps, 50);
+    let n = system.dof();
+    let make = nominal_step_factory(&s, &model).unwrap();
+    let mut step = make().unwrap();
+    let h = 1e-3;
+    for output in [Output::error(n), Output::z(&[120.0, 120.0])] {
+        let mut worst: f64 = 0.0;
+        let mut largest: f64 = 0.0;
+        for col in 0..steps * n {
+            let mut du = vec![0.0; steps * n];
+            du[col] = 1.0;
+            let column = system.apply(&output, &du);
+            du[col] = h;
+            let plus = simulate_outputs(&mut step, &output, steps, &du);
+            du[col] = -h;
+            let minus = simulate_outputs(&mut step, &output, steps, &du);
+            for (k, c) in column.iter().enumerate() {
+                let fd = (plus[k] - minus[k]) / (2.0 * h);
+                worst = worst.max((c - fd).abs());
+                largest = largest.max(fd.abs());
+            }
+            // Causality: nothing moves at or before the sample the impulse is applied at.
+            let at = col / n;
+            assert!(
+                column[..(at + 1) * n].iter().all(|v| *v == 0.0),
+                "column {col}"
+            );
+        }
+        assert!(largest > 0.0);
+        assert!(
+            worst <= 1e-6 * largest,
+            "worst difference {worst:e} against the largest entry {largest:e}"
+        );
+    }
+}
+
+/// ⟨Px, y⟩ = ⟨x, Pᵀy⟩ and ⟨Tx, w⟩ = ⟨x, Tᵀw⟩ over the paper's whole iteration (8000 inputs), to
+/// 1e-12 relative: the two sides sum the same products in another order.
+#[test]
+fn the_adjoint_is_the_transpose() {
+    let (s, model) = paper(4.0);
+    let system = linear(&s, &model);
+    let (n, steps) = (system.dof(), system.steps());
+    let x = vector(steps * n, 1);
+    let y = vector((steps + 1) * n, 2);
+    for output in [Output::error(n), Output::z(&[120.0, 120.0])] {
+        let a = dot(&system.apply(&output, &x), &y);
+        let b = dot(&x, &system.adjoint(&output, &y));
+        assert!((a - b).abs() <= 1e-12 * a.abs().max(b.abs()), "{a} vs {b}");
+    }
+    for lead in [0, 1] {
+        let map = IterationMap {
+            system: &system,
+            z: Output::z(&[120.0, 120.0]),
+            eta: vec![3.0, 3.0],
+            lead,
+            forgetting: 0.0,
+        };
+        let w = vector(steps * n, 3);
+        let a = dot(&map.apply(&x), &w);
+        let b = dot(&x, &map.adjoint(&w));
+        assert!(
+            (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
+            "lead {lead}: {a} vs {b}"
+        );
+    }
+}
+
+/// On a 0.3 s horizon (600 inputs) the iteration map is formed densely from its products: its
+/// largest singular value equals the Lanczos norm to 1e-6 (Lanczos gives a lower bound that
+/// creeps up to the top of a cluster of singular values within 1e-7 of each other), and it is
+/// block lower triangular, with ρ that of its diagonal blocks.
+#[test]
+fn norm_and_spectral_radius_match_the_dense_map() {
+    let (s, model) = paper(0.3);
+    let system = linear(&s, &model);
+    let dim = system.steps() * system.dof();
+    for (lead, eta) in [(1, 3.0), (1, 30.0), (1, 300.0), (0, 3.0)] {
+        let map = IterationMap {
+            system: &system,
+            z: Output::z(&[120.0, 120.0]),
+            eta: vec![eta, eta],
+            lead,
+            forgetting: 0.0,
+        };
+        let mut dense = nalgebra::DMatrix::zeros(dim, dim);
+        for c in 0..dim {
+            let mut e = vec![0.0; dim];
+            e[c] = 1.0;
+            dense.set_column(c, &nalgebra::DVector::from_vec(map.apply(&e)));
+        }
+        let top = dense.singular_values().max();
+        let (norm, _) = induced_norm(&map, 400, 1e-12);
+        assert!(
+            norm <= top * (1.0 + 1e-12),
+            "lead {lead}, η {eta}: a Ritz value above the norm"
+        );
+        assert!(
+            (norm - top).abs() <= 1e-6 * top,
+            "lead {lead}, η {eta}: {norm} vs {top}"
+        );
+        // ρ: the dense map is block lower triangular (nothing above its n × n diagonal blocks,
+        // exactly: input i only moves later samples, and lead ≤ 1 reads at most one ahead), so
+        // its eigenvalues are its diagonal blocks'. A general dense eigensolver is no check
+        // here: on this far-from-normal matrix it moved ρ by 3e-4 (its pseudospectra are wide).
+        let n = system.dof();
+        for r in 0..dim {
+            for c in (r / n + 1) * n..dim {
+                assert_eq!(
+                    dense[(r, c)],
+                    0.0,
+                    "lead {lead}: entry ({r}, {c}) above the blocks"
+                );
+            }
+        }
+        let blocks_rho = (0..system.steps())
+            .map(|i| {
+                dense
+                    .view((i * n, i * n), (n, n))
+                    .clone_owned()
+                    .complex_eigenvalues()
+                    .iter()
+                    .map(|c| c.norm())
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max);
+        let rho = map.spectral_radius().unwrap();
+        assert!(
+            (rho - blocks_rho).abs() <= 1e-12,
+            "lead {lead}, η {eta}: ρ {rho} vs {blocks_rho}"
+        );
+        if lead == 0 {
+            assert_eq!(rho, 1.0);
+        }
+    }
+}
+
+/// The analysis predicts the measured limits. `mj_ilc eta-limit` on the paper's scenario
+/// (1000 iterations, tolerance 2 %) measured lead 1 bounded at η = 18.4, lead 0 below 2.25
+/// (README, *Long horizons*); the linear map's 1000-iteration run must put lead 1 within 15 % of
+/// 18.4 and lead 0 within 15 % of 2.25. The MuJoCo runs at 10 % below and above the predicted
+/// lead-1 limit are bounded and not bounded, which checks the prediction against the plant
+/// itself. And the classic bounds stand where theory puts them: ρ = 1 for lead 0 at every η;
+/// for lead 1, ‖T‖ < 1 is sufficient, so its limit is below the measured one, and ρ < 1 is only
+/// necessary, so its limit is above.
+#[test]
+fn the_predicted_eta_limits_are_the_measured_ones() {
+    let (s, model) = paper(4.0);
+    let s = s.with(|s| s.iterations = 1000).unwrap();
+    let options = Options {
+        leads: vec![0, 1],
+        horizon: 1000,
+        low: 0.5,
+        high: 1000.0,
+        tolerance: 0.01,
+        points: 3,
+        measure: false,
+    };
+    let result = analyse(&s, &model, &options).unwrap();
+    let (lead0, lead1) = (&result.leads[0], &result.leads[1]);
+    let p1 = lead1.eta_max_predicted.unwrap();
+    let p0 = lead0.eta_max_predicted.unwrap();
+    assert!((p1 / 18.4 - 1.0).abs() <= 0.15, "lead 1 predicted {p1}");
+    assert!((p0 / 2.25 - 1.0).abs() <= 0.15, "lead 0 predicted {p0}");
+    assert_eq!(lead0.eta_max_rho, None);
+    assert!(lead0.curve.iter().all(|p| p.rho == 1.0));
+    assert_eq!(lead0.eta_max_norm, None, "lead 0: ‖T‖ ≥ 1 for every η");
+    let norm1 = lead1.eta_max_norm.unwrap();
+    let rho1 = lead1.eta_max_rho.unwrap();
+    assert!(norm1 < p1 && p1 < rho1, "{norm1} < {p1} < {rho1}");
+
+    // The plant agrees: 1000 MuJoCo iterations at 0.9 and 1.1 times the predicted limit.
+    let run = |eta: f64| {
+        let probe = s
+            .with(|c| {
+                c.learning.lead_samples = 1;
+                c.gains.eta = PerJoint::One(eta);
+            })
+            .unwrap();
+        mj_ilc::study::run_outcome(&probe, &model, &mut |_, _| {})
+            .unwrap()
+            .status()
+    };
+    let (below, above) = rayon::join(|| run(0.9 * p1), || run(1.1 * p1));
+    use mj_ilc::experiment::Status;
+    assert_eq!(below, Status::Completed, "η = {}", 0.9 * p1);
+    assert_ne!(above, Status::Completed, "η = {}", 1.1 * p1);
+}
+
+/// `mj_ilc lifted --no-measure --json` prints every figure; bad input exits 2 naming it.
+#[test]
+fn lifted_command_prints_json_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = common::mj_ilc(
+        dir.path(),
+        &[
+            "lifted",
+            "--no-measure",
+            "--json",
+            "--duration",
+            "0.5",
+            "--horizon",
+            "50",
+            "--points",
+            "3",
+            "--out",
+            "out",
+        ],
+    );
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    let leads = json["leads"].as_array().unwrap();
+    assert_eq!(leads.len(), 2);
+    assert_eq!(leads[0]["lead"], 0);
+    assert!(leads[0]["eta_max_rho"].is_null());
+    assert!(leads[1]["eta_max_rho"].as_f64().unwrap() > 100.0);
+    assert!(leads[1]["eta_max_norm"].as_f64().is_some());
+    for f in ["lifted.json", "lifted.png", "lifted.svg", "manifest.json"] {
+        assert!(dir.path().join("out").join(f).is_file(), "{f}");
+    }
+    let cases: [(&[&str], &str); 4] = [
+        (&["--leads", "2"], "--leads 2: expected 0 or 1"),
+        (&["--low", "10", "--high", "1"], "--low 10 --high 1"),
+        (
+            &["--law", "inverse_model"],
+            "learning.law = \"inverse_model\"",
+        ),
+        (&["--qfilter-hz", "20"], "learning.qfilter_hz"),
+    ];
+    for (args, message) in cases {
+        let mut all = vec![
+            "lifted",
+            "--no-measure",
+            "--duration",
+            "0.1",
+            "--out",
+            "bad",
+        ];
+        all.extend_from_slice(args);
+        let o = common::mj_ilc(dir.path(), &all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", common::stderr(&o));
+        assert!(
+            common::stderr(&o).contains(message),
+            "{args:?}: {}",
+            common::stderr(&o)
+        );
+        assert!(!dir.path().join("bad").exists(), "{args:?} left a folder");
+    }
+}
