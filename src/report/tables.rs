@@ -211,7 +211,7 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     let row = |out: &mut String, what: &str, f: &dyn Fn(&Lead) -> String| {
         let _ = write!(out, "  {}", padded(what, 52));
         for lead in &l.leads {
-            let _ = write!(out, "{:>16}", f(lead));
+            let _ = write!(out, "{:>18}", f(lead));
         }
         out.push('\n');
     };
@@ -223,7 +223,7 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
         padded("", 52)
     );
     for lead in &l.leads {
-        let _ = write!(out, "{:>16}", format!("lead {}", lead.lead));
+        let _ = write!(out, "{:>18}", format!("lead {}", lead.lead));
     }
     out.push('\n');
     row(

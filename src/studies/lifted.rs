@@ -254,7 +254,8 @@ pub fn nominal_step_factory(
     if scenario.learning.qfilter_hz.is_some() {
         return Err(LiftedStudyError::Unsupported(
             "learning.qfilter_hz: the zero-phase Q-filter is not causal, so the iteration map \
-             is no longer block triangular; the lifted analysis leaves it out (remove the key)"
+             is no longer block triangular; the lifted analysis leaves it out (remove the key, \
+             or give --without-qfilter to analyse the law without it)"
                 .into(),
         ));
     }

@@ -38,13 +38,18 @@ pub struct LiftedArgs {
     tolerance: f64,
 
     /// Points of the ρ and norm curves against η
-    #[arg(long, value_name = "N", default_value_t = 13, value_parser = positive_count)]
+    #[arg(long, value_name = "N", default_value_t = 17, value_parser = positive_count)]
     points: usize,
 
     /// Skip the measurements (the eta-limit bisection over MuJoCo runs of --horizon iterations,
     /// about a minute on the paper's arm, and the scenario's own run)
     #[arg(long)]
     no_measure: bool,
+
+    /// Analyse (and measure) the scenario's law without its Q-filter: the zero-phase filter is
+    /// not causal, so with it the iteration map is not block triangular and is not analysed
+    #[arg(long)]
+    without_qfilter: bool,
 
     /// Print lifted.json's content to stdout instead of the table
     #[arg(long)]
@@ -81,10 +86,13 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
              triangular, so that ρ is exact)"
         )));
     }
-    let scenario = validated(
-        &args.scenario,
-        with_flags(&args.scenario, args.model.as_deref())?,
-    )?;
+    let mut scenario = with_flags(&args.scenario, args.model.as_deref())?;
+    if args.without_qfilter {
+        if let Some(hz) = scenario.learning.qfilter_hz.take() {
+            errln!("analysing the law without its {hz} Hz Q-filter (--without-qfilter)");
+        }
+    }
+    let scenario = validated(&args.scenario, scenario)?;
     let model =
         load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
     let options = Options {
