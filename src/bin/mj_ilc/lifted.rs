@@ -127,6 +127,12 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         outp!("{text}");
     } else {
         outp!("{}", report::tables::lifted_text(&plant, &result));
+        if scenario.nominal.model.is_some() && scenario.nominal.model != scenario.plant.model {
+            outln!(
+                "note: the plant differs from the controller's nominal model, and the analysis \
+                 is the nominal arm's; the measured runs are the plant's"
+            );
+        }
     }
     let curves: Vec<plots::LiftedCurve> = result
         .leads
