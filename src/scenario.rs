@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{
     DobIlc, FeedbackForm, FeedbackLaw, Feedforward, Gains, InverseModelLaw, LearningLaw,
-    LearningOptions, LimitsError, NoLearning, PaperLaw, TorqueLimits,
+    LearningOptions, LimitsError, NoLearning, NormOptimalLaw, NormOptimalWeights, PaperLaw,
+    TorqueLimits,
 };
 use crate::disturbance::{Disturbance, Sine};
 use crate::dynamics::{ArmParams, NominalModel};
@@ -25,7 +26,7 @@ mod nominal;
 mod per_joint;
 
 pub use crate::control::AntiWindup;
-pub use learning::{Law, LawName, Learning};
+pub use learning::{Law, LawName, Learning, NormOptimalSpec};
 pub use nominal::NominalError;
 pub use per_joint::PerJoint;
 
@@ -457,14 +458,14 @@ impl ValidScenario {
                 sigma: gains.sigma.clone(),
             })
         };
-        let (form, feedforward, law): (_, _, Box<dyn LearningLaw>) = match l.law {
+        let (form, feedforward, law): (_, _, Box<dyn LearningLaw>) = match &l.law {
             Law::Paper => (FeedbackForm::ModelBased, Feedforward::Learned, paper()),
             Law::Arimoto => (FeedbackForm::Pd, Feedforward::Learned, paper()),
             Law::InverseModel { gamma } => (
                 FeedbackForm::ModelBased,
                 Feedforward::Learned,
                 Box::new(InverseModelLaw::new(
-                    gamma,
+                    *gamma,
                     gains.kv.clone(),
                     gains.kp.clone(),
                 )),
@@ -479,6 +480,33 @@ impl ValidScenario {
                 Feedforward::NominalGravity,
                 Box::new(NoLearning),
             ),
+            Law::NormOptimal(spec) => {
+                let weights = NormOptimalWeights {
+                    q: spec.q.resolve("learning.norm_optimal.q", n)?,
+                    r: spec.r.resolve("learning.norm_optimal.r", n)?,
+                    s: spec.s.resolve("learning.norm_optimal.s", n)?,
+                };
+                let law = NormOptimalLaw::new(
+                    FeedbackLaw::new(FeedbackForm::ModelBased, gains.clone()),
+                    nominal.as_ref(),
+                    self.trajectory(n)?,
+                    self.dt,
+                    weights,
+                )
+                .ok_or_else(|| InvalidValue {
+                    key: "learning.law".into(),
+                    value: "norm_optimal".into(),
+                    expected: "a law other than norm_optimal for this nominal model: the \
+                               norm-optimal law copies the model to linearise the loop, and \
+                               this one cannot be copied (NominalModel::try_clone_box)"
+                        .into(),
+                })?;
+                (
+                    FeedbackForm::ModelBased,
+                    Feedforward::Learned,
+                    Box::new(law),
+                )
+            }
         };
         let options = LearningOptions {
             lead_samples: l.lead_samples,
@@ -783,6 +811,18 @@ fn full_shape() -> serde_json::Value {
     shape_of(s)
 }
 
+/// `learning.norm_optimal` in a shape: it cannot be serialized beside `gamma` (one law's
+/// parameters at a time), but every shape must know it is an object.
+fn with_norm_optimal(mut shape: serde_json::Value) -> serde_json::Value {
+    if let Some(l) = shape.get_mut("learning").and_then(|l| l.as_object_mut()) {
+        l.insert(
+            "norm_optimal".into(),
+            serde_json::to_value(NormOptimalSpec::default()).unwrap_or_default(),
+        );
+    }
+    shape
+}
+
 /// The top-level keys of a `summary.json` (`report::Summary`, checked against a written one by a
 /// test).
 pub const SUMMARY_KEYS: [&str; 15] = [
@@ -821,7 +861,7 @@ fn shape_of(mut s: Scenario) -> serde_json::Value {
         frequency_hz: 0.0,
         phase: 0.0,
     }]]);
-    serde_json::to_value(&s).unwrap_or_default()
+    with_norm_optimal(serde_json::to_value(&s).unwrap_or_default())
 }
 
 /// serde reads a struct from a JSON array too, field by field in order; a scenario file must use
@@ -1013,6 +1053,61 @@ impl Scenario {
                 gamma.is_finite() && gamma > 0.0 && gamma <= 1.0,
                 "a gain in (0, 1]",
             )?;
+        }
+        if let Law::NormOptimal(spec) = &l.law {
+            self.validate_norm_optimal(spec)?;
+        }
+        Ok(())
+    }
+
+    /// The weights, and the options the norm-optimal law does not combine with: its Δ is the
+    /// minimiser for d̂ + Δ at the sample it is applied at, so a lead, forgetting or a Q-filter
+    /// after it would only move it off the minimum (the weight r is its own filter).
+    fn validate_norm_optimal(&self, spec: &NormOptimalSpec) -> Result<(), InvalidValue> {
+        spec.q.check(
+            "learning.norm_optimal.q",
+            |v| v.is_finite() && v > 0.0,
+            "a finite weight > 0 (1/rad²)",
+        )?;
+        for (key, w) in [
+            ("learning.norm_optimal.r", &spec.r),
+            ("learning.norm_optimal.s", &spec.s),
+        ] {
+            w.check(
+                key,
+                |v| v.is_finite() && v >= 0.0,
+                "a finite weight >= 0 (1/(N·m)²)",
+            )?;
+        }
+        let l = &self.learning;
+        let refuse = |key: &str, value: String, why: &str| InvalidValue {
+            key: key.into(),
+            value,
+            expected: format!(
+                "{why} with \"law\": \"norm_optimal\" (its update already is the \
+                 minimiser over the whole iteration)"
+            ),
+        };
+        if l.lead_samples != 0 {
+            return Err(refuse(
+                "learning.lead_samples",
+                l.lead_samples.to_string(),
+                "0",
+            ));
+        }
+        if let Some(f) = l.qfilter_hz {
+            return Err(refuse(
+                "learning.qfilter_hz",
+                crate::text::number(f),
+                "no Q-filter (null; the weight r smooths the update)",
+            ));
+        }
+        if l.forgetting != 0.0 {
+            return Err(refuse(
+                "learning.forgetting",
+                crate::text::number(l.forgetting),
+                "0",
+            ));
         }
         Ok(())
     }

@@ -78,12 +78,12 @@ fn inverse_model_law_converges_in_a_few_iterations() {
         law: Law::InverseModel { gamma: 1.0 },
         ..Learning::default()
     };
-    let e = rms(&run_on(&scenario(10, learning), None));
+    let e = rms(&run_on(&scenario(10, learning.clone()), None));
     // 1e-6 rad: 50× the measured floor.
     assert!(e[2..].iter().all(|&v| v < 1e-6), "{e:?}");
     assert!(e[1] < 1e-4, "k = 2: {:.3e}", e[1]);
     for plant in ["payload", "combined", "friction_strong"] {
-        let o = run_on(&scenario(30, learning), Some(plant));
+        let o = run_on(&scenario(30, learning.clone()), Some(plant));
         assert_eq!(o.status(), Status::Completed, "{plant}");
         let e = rms(&o);
         assert!(e[4..].iter().all(|&v| v < 1e-4), "{plant}: {e:?}");
@@ -107,26 +107,26 @@ fn q_filter_keeps_every_law_bounded_under_noise() {
         ..Learning::default()
     };
     let cases = [
-        ("paper, lead 0", filtered),
+        ("paper, lead 0", filtered.clone()),
         (
             "paper, lead 1",
             Learning {
                 lead_samples: 1,
-                ..filtered
+                ..filtered.clone()
             },
         ),
         (
             "inverse model",
             Learning {
                 law: Law::InverseModel { gamma: 1.0 },
-                ..filtered
+                ..filtered.clone()
             },
         ),
         (
             "Arimoto",
             Learning {
                 law: Law::Arimoto,
-                ..filtered
+                ..filtered.clone()
             },
         ),
     ];
@@ -190,7 +190,7 @@ fn inverse_model_law_needs_a_smaller_gain_when_the_model_overstates_inertia() {
         law: Law::InverseModel { gamma: 1.0 },
         ..Learning::default()
     };
-    let o = run_on(&scenario(30, aggressive), Some("distributed"));
+    let o = run_on(&scenario(30, aggressive.clone()), Some("distributed"));
     assert_ne!(o.status(), Status::Completed);
     let cautious = Learning {
         law: Law::InverseModel { gamma: 0.3 },

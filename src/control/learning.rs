@@ -70,6 +70,13 @@ pub trait LearningLaw: Send + std::fmt::Debug {
         out: &mut DVector<f64>,
     );
 
+    /// Called once per update, before the corrections, with the whole record and the d̂ the
+    /// iteration ran with (n × (N + 1), N·m): for a law that computes Δ from all of it at once
+    /// (the norm-optimal law) and then hands it out sample by sample. The default does nothing.
+    fn prepare(&mut self, record: &Record, dhat: &DMatrix<f64>, model: &mut dyn NominalModel) {
+        let _ = (record, dhat, model);
+    }
+
     /// `false` for a law that never changes d̂ (the baselines); the learner then skips the update.
     fn learns(&self) -> bool {
         true
@@ -278,6 +285,7 @@ impl Learner {
         if !self.law.learns() {
             return;
         }
+        self.law.prepare(&self.record, &self.dhat, model);
         let samples = self.dhat.ncols();
         let keep = 1.0 - self.options.forgetting;
         for i in 0..samples {

@@ -6,7 +6,9 @@
 
 mod feedback;
 mod learning;
+pub mod lifted;
 mod limits;
+mod norm_optimal;
 mod qfilter;
 
 pub use feedback::{FeedbackForm, FeedbackInput, FeedbackLaw, Gains};
@@ -14,6 +16,9 @@ pub use learning::{
     InverseModelLaw, Learner, LearningLaw, LearningOptions, NoLearning, PaperLaw, Record,
 };
 pub use limits::{AntiWindup, LimitsError, Saturation, TorqueLimits};
+pub use norm_optimal::{
+    minimise, Cost, NormOptimalError, NormOptimalLaw, NormOptimalWeights, SolveReport,
+};
 pub use qfilter::ZeroPhaseLowPass;
 
 use nalgebra::{DMatrix, DVector};

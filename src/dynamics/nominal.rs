@@ -29,6 +29,13 @@ pub trait NominalModel: Send + std::fmt::Debug {
         None
     }
 
+    /// An independent copy of this model, for a law that runs the nominal loop on worker
+    /// threads (the norm-optimal law linearises it every iteration); `None`, the default, for a
+    /// model that cannot be copied, which such a law then refuses when it is built.
+    fn try_clone_box(&self) -> Option<Box<dyn NominalModel>> {
+        None
+    }
+
     /// M(q) v + C(q, q̇) q̇ (with the damping of [`NominalModel::coriolis_force`]), n: the force
     /// that gives acceleration `v` without gravity, which law (16) needs at every step. `mass`
     /// (n × n) and `force` (n) are scratch buffers: this default fills them with M and C q̇; a
@@ -54,6 +61,10 @@ pub trait NominalModel: Send + std::fmt::Debug {
 impl NominalModel for super::ArmParams {
     fn dof(&self) -> usize {
         2
+    }
+
+    fn try_clone_box(&self) -> Option<Box<dyn NominalModel>> {
+        Some(Box::new(*self))
     }
 
     fn mass_matrix(&mut self, q: &DVector<f64>, out: &mut DMatrix<f64>) {

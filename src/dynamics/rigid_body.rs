@@ -491,6 +491,10 @@ impl NominalModel for RigidBodyModel {
         self.torque_limits.as_deref()
     }
 
+    fn try_clone_box(&self) -> Option<Box<dyn NominalModel>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn mass_matrix(&mut self, q: &DVector<f64>, out: &mut DMatrix<f64>) {
         self.mass_matrix_into(q, out);
     }

@@ -2,10 +2,12 @@
 //!
 //! In a file the object is flat (`{"law": "inverse_model", "gamma": 0.5, "lead_samples": 1}`);
 //! in Rust the law carries its own parameter ([`Law::InverseModel`]'s γ), so no other law can
-//! have one. A `gamma` beside any other law is refused when the file is read.
+//! have one. A `gamma` beside any other law is refused when the file is read, and so is a
+//! `norm_optimal` object (the norm-optimal law's weights) beside any law but `norm_optimal`.
 
 use serde::{Deserialize, Serialize};
 
+use super::PerJoint;
 use crate::control::AntiWindup;
 
 /// The name of a law, without its parameters: what a flag (`--law`) or a table names. Its names
@@ -26,16 +28,19 @@ pub enum LawName {
     ComputedTorque,
     /// [`Law::Arimoto`].
     Arimoto,
+    /// [`Law::NormOptimal`].
+    NormOptimal,
 }
 
 impl LawName {
     /// Every law, in the order `compare` shows them.
-    pub const ALL: [LawName; 5] = [
+    pub const ALL: [LawName; 6] = [
         LawName::FeedbackOnly,
         LawName::ComputedTorque,
         LawName::Paper,
         LawName::InverseModel,
         LawName::Arimoto,
+        LawName::NormOptimal,
     ];
 
     /// The name as written in scenario files.
@@ -46,6 +51,7 @@ impl LawName {
             LawName::FeedbackOnly => "feedback_only",
             LawName::ComputedTorque => "computed_torque",
             LawName::Arimoto => "arimoto",
+            LawName::NormOptimal => "norm_optimal",
         }
     }
 
@@ -56,7 +62,7 @@ impl LawName {
 }
 
 /// Which law and which feedback the controller runs, with the law's own parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Law {
     /// Law (16) with law (17): d̂ ← d̂ + η z, z = ė + σe.
     Paper,
@@ -75,6 +81,53 @@ pub enum Law {
     /// τ = (1 kg·m²)(Kp e + Kv ė) + u, u ← u + η(ė + σe) (a baseline: law (17)'s update without
     /// the model in the feedback).
     Arimoto,
+    /// Law (16) with the norm-optimal update: Δ minimises ‖e_k + P_k Δ‖²_Q + ‖Δ‖²_R, P_k the
+    /// nominal loop linearised about the last iteration's trajectory
+    /// ([`crate::control::NormOptimalLaw`]).
+    NormOptimal(NormOptimalSpec),
+}
+
+/// The norm-optimal law's weights (the file's `learning.norm_optimal` object): each a number
+/// (every joint) or n numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NormOptimalSpec {
+    /// Weight of the squared error e_j(t_i)² at every sample, 1/rad²; finite, > 0.
+    pub q: PerJoint,
+    /// Weight of the squared change Δ_j(t_i)² of d̂ at every sample, 1/(N·m)²; finite, ≥ 0.
+    /// Only the ratios r/q and s/q matter. A slow change of 1 N·m moves the error by about
+    /// 1/(M̂ kp) rad (1e-4 rad or less on the paper's arm) and a fast one by less (the closed
+    /// loop's bandwidth is about 20 Hz), so r/q must be far below 1e-9 rad²/(N·m)² for the law to
+    /// remove in one iteration most of the error the model explains.
+    pub r: PerJoint,
+    /// Weight of the squared step (Δ_j(t_i) − Δ_j(t_{i−1}))² of the change between consecutive
+    /// samples, 1/(N·m)²; finite, ≥ 0. At frequency f it weighs like r = s (2 sin(π f dt))²:
+    /// nothing at the slow content d̂ must learn, much where the nominal model is least right
+    /// (above law (16)'s closed-loop bandwidth, about 20 Hz for the paper's gains).
+    pub s: PerJoint,
+}
+
+impl Default for NormOptimalSpec {
+    fn default() -> Self {
+        NormOptimalSpec {
+            q: PerJoint::One(NormOptimalSpec::DEFAULT_Q),
+            r: PerJoint::One(NormOptimalSpec::DEFAULT_R),
+            s: PerJoint::One(NormOptimalSpec::DEFAULT_S),
+        }
+    }
+}
+
+impl NormOptimalSpec {
+    /// The default q, 1/rad².
+    pub const DEFAULT_Q: f64 = 1.0;
+    /// The default r, 1/(N·m)²: small enough (r/q = 1e-16 rad²/(N·m)²) that on the exact model
+    /// the error falls below 1e-10 rad within 5 iterations, large enough to keep the solve's
+    /// matrices R + BᵀSB far from singular.
+    pub const DEFAULT_R: f64 = 1e-16;
+    /// The default s, 1/(N·m)²: none, for the fastest learning on a good model. A plant the
+    /// model overstates threefold at high frequency (`models/plants/distributed.xml`) needs
+    /// s ≈ 1e-9 (README, "Learning laws").
+    pub const DEFAULT_S: f64 = 0.0;
 }
 
 impl Law {
@@ -86,31 +139,41 @@ impl Law {
             LawName::FeedbackOnly => Law::FeedbackOnly,
             LawName::ComputedTorque => Law::ComputedTorque,
             LawName::Arimoto => Law::Arimoto,
+            LawName::NormOptimal => Law::NormOptimal(NormOptimalSpec::default()),
         }
     }
 
     /// Its name.
-    pub fn name(self) -> LawName {
+    pub fn name(&self) -> LawName {
         match self {
             Law::Paper => LawName::Paper,
             Law::InverseModel { .. } => LawName::InverseModel,
             Law::FeedbackOnly => LawName::FeedbackOnly,
             Law::ComputedTorque => LawName::ComputedTorque,
             Law::Arimoto => LawName::Arimoto,
+            Law::NormOptimal(_) => LawName::NormOptimal,
         }
     }
 
     /// γ of the inverse-model law; `None` for every other law.
-    pub fn gamma(self) -> Option<f64> {
+    pub fn gamma(&self) -> Option<f64> {
         match self {
-            Law::InverseModel { gamma } => Some(gamma),
+            Law::InverseModel { gamma } => Some(*gamma),
+            _ => None,
+        }
+    }
+
+    /// The norm-optimal law's weights; `None` for every other law.
+    pub fn norm_optimal(&self) -> Option<&NormOptimalSpec> {
+        match self {
+            Law::NormOptimal(spec) => Some(spec),
             _ => None,
         }
     }
 }
 
 /// The learning law and its sampled-data options (the scenario's `learning` object).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "LearningFile", into = "LearningFile")]
 pub struct Learning {
     /// The law, with its parameters.
@@ -144,6 +207,8 @@ struct LearningFile {
     law: LawName,
     #[serde(skip_serializing_if = "Option::is_none")]
     gamma: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    norm_optimal: Option<NormOptimalSpec>,
     lead_samples: usize,
     qfilter_hz: Option<f64>,
     forgetting: f64,
@@ -161,6 +226,7 @@ impl From<Learning> for LearningFile {
         LearningFile {
             law: l.law.name(),
             gamma: l.law.gamma(),
+            norm_optimal: l.law.norm_optimal().cloned(),
             lead_samples: l.lead_samples,
             qfilter_hz: l.qfilter_hz,
             forgetting: l.forgetting,
@@ -173,14 +239,22 @@ impl From<Learning> for LearningFile {
 pub(crate) const GAMMA_ONLY_INVERSE: &str =
     "\"gamma\" only with \"law\": \"inverse_model\" (the other laws use gains.eta)";
 
+/// The error of a `norm_optimal` object beside another law.
+pub(crate) const WEIGHTS_ONLY_NORM_OPTIMAL: &str =
+    "\"norm_optimal\" (the weights q, r) only with \"law\": \"norm_optimal\"";
+
 impl TryFrom<LearningFile> for Learning {
     type Error = &'static str;
 
     fn try_from(f: LearningFile) -> Result<Self, Self::Error> {
-        let law = match (f.law, f.gamma) {
-            (LawName::InverseModel, Some(gamma)) => Law::InverseModel { gamma },
-            (name, None) => Law::with_defaults(name),
-            (_, Some(_)) => return Err(GAMMA_ONLY_INVERSE),
+        let law = match (f.law, f.gamma, f.norm_optimal) {
+            (LawName::InverseModel, Some(gamma), None) => Law::InverseModel { gamma },
+            (LawName::NormOptimal, None, Some(spec)) => Law::NormOptimal(spec),
+            (name, None, None) => Law::with_defaults(name),
+            (_, _, Some(_)) if f.law != LawName::NormOptimal => {
+                return Err(WEIGHTS_ONLY_NORM_OPTIMAL)
+            }
+            (_, _, _) => return Err(GAMMA_ONLY_INVERSE),
         };
         Ok(Learning {
             law,
@@ -214,7 +288,7 @@ mod tests {
             lead_samples: 1,
             ..Learning::default()
         };
-        let v = serde_json::to_value(l).unwrap();
+        let v = serde_json::to_value(&l).unwrap();
         assert_eq!(v["law"], "inverse_model");
         assert_eq!(v["gamma"], 0.25);
         assert_eq!(serde_json::from_value::<Learning>(v).unwrap(), l);

@@ -38,7 +38,7 @@ pub fn variants() -> Vec<Variant> {
     let paper = Learning::default();
     let inverse = Learning {
         law: Law::InverseModel { gamma: 1.0 },
-        ..paper
+        ..paper.clone()
     };
     vec![
         Variant {
@@ -46,7 +46,7 @@ pub fn variants() -> Vec<Variant> {
             description: "law (16) with d̂ = 0, no learning",
             learning: Learning {
                 law: Law::FeedbackOnly,
-                ..paper
+                ..paper.clone()
             },
         },
         Variant {
@@ -54,20 +54,20 @@ pub fn variants() -> Vec<Variant> {
             description: "law (16) with the exact nominal G(q) added, no learning",
             learning: Learning {
                 law: Law::ComputedTorque,
-                ..paper
+                ..paper.clone()
             },
         },
         Variant {
             name: "paper",
             description: "law (17) as printed",
-            learning: paper,
+            learning: paper.clone(),
         },
         Variant {
             name: "paper_lead1",
             description: "law (17), updated from z(t_i+1)",
             learning: Learning {
                 lead_samples: 1,
-                ..paper
+                ..paper.clone()
             },
         },
         Variant {
@@ -76,7 +76,7 @@ pub fn variants() -> Vec<Variant> {
             learning: Learning {
                 lead_samples: 1,
                 qfilter_hz: Some(QFILTER_HZ),
-                ..paper
+                ..paper.clone()
             },
         },
         Variant {
@@ -85,13 +85,13 @@ pub fn variants() -> Vec<Variant> {
             learning: Learning {
                 lead_samples: 1,
                 forgetting: 1e-3,
-                ..paper
+                ..paper.clone()
             },
         },
         Variant {
             name: "inverse_model",
             description: "inverse-model law, γ = 1",
-            learning: inverse,
+            learning: inverse.clone(),
         },
         Variant {
             name: "inverse_g05_q20",
@@ -99,7 +99,7 @@ pub fn variants() -> Vec<Variant> {
             learning: Learning {
                 law: Law::InverseModel { gamma: 0.5 },
                 qfilter_hz: Some(QFILTER_HZ),
-                ..inverse
+                ..inverse.clone()
             },
         },
         Variant {
@@ -107,7 +107,7 @@ pub fn variants() -> Vec<Variant> {
             description: "Arimoto PD-type ILC on a model-free PD loop",
             learning: Learning {
                 law: Law::Arimoto,
-                ..paper
+                ..paper.clone()
             },
         },
     ]
@@ -141,7 +141,7 @@ pub struct Row {
 /// # Errors
 /// The scenario does not fit the plant ([`crate::study::pieces`]).
 pub fn run(base: &ValidScenario, model: &Arc<Model>, variant: &Variant) -> Result<Row, RunError> {
-    let scenario = base.with(|s| s.learning = variant.learning)?;
+    let scenario = base.with(|s| s.learning = variant.learning.clone())?;
     let outcome = study::run_outcome(&scenario, model, &mut |_, _| {})?;
     let rms: Vec<f64> = outcome.iterations.iter().map(|s| s.rms_error).collect();
     Ok(Row {

@@ -230,7 +230,7 @@ fn linear_model(
     scenario: &ValidScenario,
     model: &Arc<Model>,
 ) -> Result<LinearModel, LiftedStudyError> {
-    let form = match scenario.learning.law {
+    let form = match &scenario.learning.law {
         Law::Paper => FeedbackForm::ModelBased,
         Law::Arimoto => FeedbackForm::Pd,
         other => {

@@ -40,7 +40,7 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "ETA", value_parser = positive_number)]
     eta: Option<f64>,
 
-    /// Learning law: paper, inverse_model, feedback_only, computed_torque, arimoto
+    /// Learning law: paper, inverse_model, feedback_only, computed_torque, arimoto, norm_optimal
     /// [default: paper]
     #[arg(long, value_name = "LAW", value_enum)]
     law: Option<LawName>,

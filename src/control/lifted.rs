@@ -34,6 +34,9 @@ const FD_STEP: f64 = 1e-5;
 /// A_i (2n × 2n) and B_i (2n × n) of one step.
 type StepJacobians = (DMatrix<f64>, DMatrix<f64>);
 
+/// Where step i is linearised: (x_i, u_i).
+type PointAt<'a> = dyn Fn(&mut NominalStep, usize) -> (Vec<f64>, Vec<f64>) + Sync + 'a;
+
 /// Why the loop cannot be linearised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -201,12 +204,48 @@ impl LinearLoop {
         make: &(dyn Fn() -> Result<NominalStep, LiftedError> + Sync),
         steps: usize,
     ) -> Result<LinearLoop, LiftedError> {
+        Self::along(make, steps, &|step, i| step.reference_point(i))
+    }
+
+    /// Linearises the steps of `make()` (one per worker thread) at the states and inputs of a
+    /// recorded iteration, in parallel: step i at x_i = (`q` column i, `qd` column i) with
+    /// u_i = `u` column i, for i = 0 … N − 1 where N + 1 is the number of columns (all three
+    /// n × (N + 1): rad, rad/s, N·m). Away from the reference the step does not map x_i to
+    /// x_{i+1} and need not: the Jacobians are what a change of the inputs does about the
+    /// trajectory that was actually run.
+    ///
+    /// # Errors
+    /// A step is not finite near the recorded state.
+    pub fn along_states(
+        make: &(dyn Fn() -> Result<NominalStep, LiftedError> + Sync),
+        q: &DMatrix<f64>,
+        qd: &DMatrix<f64>,
+        u: &DMatrix<f64>,
+    ) -> Result<LinearLoop, LiftedError> {
+        assert!(
+            q.shape() == qd.shape() && q.shape() == u.shape(),
+            "q, q̇ and u: one column per sample each"
+        );
+        let steps = q.ncols().saturating_sub(1);
+        Self::along(make, steps, &|_, i| {
+            let mut x = q.column(i).as_slice().to_vec();
+            x.extend_from_slice(qd.column(i).as_slice());
+            (x, u.column(i).as_slice().to_vec())
+        })
+    }
+
+    /// The Jacobians of steps 0..`steps` at the points `at` gives, in parallel.
+    fn along(
+        make: &(dyn Fn() -> Result<NominalStep, LiftedError> + Sync),
+        steps: usize,
+        at: &PointAt<'_>,
+    ) -> Result<LinearLoop, LiftedError> {
         let n = make()?.dof();
         let blocks: Result<Vec<StepJacobians>, LiftedError> = (0..steps)
             .into_par_iter()
             .map_init(make, |step, i| {
                 let step = step.as_mut().map_err(|e| e.clone())?;
-                let (x, u) = step.reference_point(i);
+                let (x, u) = at(step, i);
                 jacobians(step, i, &x, &u)
             })
             .collect();
