@@ -1,0 +1,170 @@
+//! The norm-optimal law (`learning.law: "norm_optimal"`): the error falls at every iteration on
+//! the paper's arm and on the mismatched plants of `models/plants/`, and bad weights are refused
+//! by key. The runs are deterministic, so the bounds (set from measured figures, margins stated)
+//! only cover changes of the code that should not change the physics.
+
+use mj_ilc::experiment::RunOutcome;
+use mj_ilc::plant::{load_arm_model, MujocoPlant, PlantVariant, PLANTS};
+use mj_ilc::scenario::{Law, Learning, NormOptimalSpec, PerJoint, Scenario};
+
+fn run_on(scenario: &Scenario, plant: Option<&str>) -> Vec<f64> {
+    let scenario = &scenario.clone().validate().unwrap();
+    let model = match plant {
+        Some(name) => PlantVariant::find(name).unwrap().load(scenario.dt).unwrap(),
+        None => load_arm_model(None, scenario.dt).unwrap(),
+    };
+    let mut plant = MujocoPlant::new(model).unwrap();
+    let o: RunOutcome = scenario
+        .run_on(
+            &mut plant,
+            Box::new(scenario.nominal.params()),
+            &mut |_, _| {},
+        )
+        .unwrap();
+    o.iterations.iter().map(|s| s.rms_error).collect()
+}
+
+fn norm_optimal(iterations: usize, spec: NormOptimalSpec) -> Scenario {
+    Scenario {
+        iterations,
+        learning: Learning {
+            law: Law::NormOptimal(spec),
+            ..Learning::default()
+        },
+        ..Scenario::default()
+    }
+}
+
+fn falls_every_iteration(e: &[f64]) -> bool {
+    e.windows(2).all(|w| w[1] < w[0])
+}
+
+/// On the exact model the law is a Gauss–Newton step on the error: measured RMS 7.85e-3,
+/// 1.18e-6, 1.29e-8, 1.86e-10, 2.57e-11 rad at k = 1 … 5 (the inverse-model law floors at
+/// 1.9e-8). Bound: falling at every iteration and below 1e-10 rad at k = 5 (4× the measured
+/// value; the aim of issue 15).
+#[test]
+fn falls_below_1e_10_within_five_iterations_on_the_exact_model() {
+    let e = run_on(&norm_optimal(5, NormOptimalSpec::default()), None);
+    assert!(falls_every_iteration(&e), "{e:?}");
+    assert!(e[4] < 1e-10, "k = 5: {:.3e}", e[4]);
+}
+
+/// Every mismatched plant but `distributed` (below), with the default weights: the error falls
+/// at every one of 6 iterations (measured: strictly, on each, and over 20), and at k = 6 it is
+/// below half of k = 2's (measured ratio 0.128 at most, on `mass_double`; 4× margin).
+#[test]
+fn falls_at_every_iteration_on_the_mismatched_plants() {
+    for plant in PLANTS
+        .iter()
+        .filter(|p| p.name != "nominal" && p.name != "distributed")
+    {
+        let e = run_on(
+            &norm_optimal(6, NormOptimalSpec::default()),
+            Some(plant.name),
+        );
+        assert!(falls_every_iteration(&e), "{}: {e:?}", plant.name);
+        assert!(e[5] < 0.5 * e[1], "{}: {e:?}", plant.name);
+    }
+}
+
+/// `distributed` (uniform rods: the point-mass model overstates their inertia about threefold,
+/// so above law (16)'s bandwidth the model's P_k is about a third of the plant's): with the
+/// default weights the law overcorrects there, best at k = 3 (measured 4.3e-6 rad) and growing
+/// after; the step weight s = 1e-9 damps the fast part of Δ and the error falls at every
+/// iteration (measured 1.6e-6 rad at k = 5, 6.7e-7 at k = 10). Bounds: the default's k = 8 above
+/// its best; with s, falling at every one of 8 iterations.
+#[test]
+fn the_step_weight_keeps_the_law_converging_where_the_model_overstates_inertia() {
+    let e = run_on(
+        &norm_optimal(8, NormOptimalSpec::default()),
+        Some("distributed"),
+    );
+    let best = e.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(e[7] > best, "{e:?}");
+    let damped = NormOptimalSpec {
+        s: PerJoint::One(1e-9),
+        ..NormOptimalSpec::default()
+    };
+    let e = run_on(&norm_optimal(8, damped), Some("distributed"));
+    assert!(falls_every_iteration(&e), "{e:?}");
+}
+
+/// Weights out of range, weights beside another law, and the options the law does not combine
+/// with are refused, each naming its key.
+#[test]
+fn bad_weights_and_options_are_refused_by_key() {
+    let bad = |spec: NormOptimalSpec| norm_optimal(1, spec).validate().unwrap_err().key;
+    let d = NormOptimalSpec::default;
+    assert_eq!(
+        bad(NormOptimalSpec {
+            q: PerJoint::One(0.0),
+            ..d()
+        }),
+        "learning.norm_optimal.q"
+    );
+    assert_eq!(
+        bad(NormOptimalSpec {
+            q: PerJoint::Each(vec![1.0, f64::NAN]),
+            ..d()
+        }),
+        "learning.norm_optimal.q[1]"
+    );
+    assert_eq!(
+        bad(NormOptimalSpec {
+            r: PerJoint::One(-1e-16),
+            ..d()
+        }),
+        "learning.norm_optimal.r"
+    );
+    assert_eq!(
+        bad(NormOptimalSpec {
+            s: PerJoint::One(f64::INFINITY),
+            ..d()
+        }),
+        "learning.norm_optimal.s"
+    );
+    // An array of the wrong length is found once n is known.
+    let three = norm_optimal(
+        1,
+        NormOptimalSpec {
+            r: PerJoint::Each(vec![1e-16; 3]),
+            ..d()
+        },
+    )
+    .validate()
+    .unwrap();
+    let e = three
+        .controller(Box::new(three.nominal.params()))
+        .unwrap_err();
+    assert_eq!(e.key, "learning.norm_optimal.r");
+    for (key, change) in [
+        (
+            "learning.lead_samples",
+            (|l: &mut Learning| l.lead_samples = 1) as fn(&mut Learning),
+        ),
+        ("learning.qfilter_hz", |l| l.qfilter_hz = Some(20.0)),
+        ("learning.forgetting", |l| l.forgetting = 1e-3),
+    ] {
+        let mut s = norm_optimal(1, d());
+        change(&mut s.learning);
+        assert_eq!(s.validate().unwrap_err().key, key);
+    }
+    // In a file: the weights belong to the norm-optimal law only, and unknown keys are refused.
+    let file = |learning: serde_json::Value| {
+        serde_json::from_value::<Scenario>(serde_json::json!({ "learning": learning }))
+    };
+    let e = file(serde_json::json!({"law": "paper", "norm_optimal": {"q": 1}})).unwrap_err();
+    assert!(e.to_string().contains("norm_optimal"), "{e}");
+    let e = file(serde_json::json!({"law": "norm_optimal", "norm_optimal": {"w": 1}})).unwrap_err();
+    assert!(e.to_string().contains("unknown field"), "{e}");
+    let ok = file(serde_json::json!({"law": "norm_optimal", "norm_optimal": {"r": [0, 1e-12]}}))
+        .unwrap();
+    assert_eq!(
+        ok.learning.law,
+        Law::NormOptimal(NormOptimalSpec {
+            r: PerJoint::Each(vec![0.0, 1e-12]),
+            ..d()
+        })
+    );
+}
