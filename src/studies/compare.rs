@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use crate::experiment::Status;
 use crate::mujoco::Model;
-use crate::scenario::{Law, Learning, ValidScenario};
+use crate::scenario::{Law, Learning, NormOptimalSpec, ValidScenario};
 use crate::study::{self, RunError};
 
 /// The iterations whose RMS error the comparison reports.
@@ -33,7 +33,7 @@ pub struct Variant {
 pub const QFILTER_HZ: f64 = 20.0;
 
 /// Every contender: the two baselines without learning, law (17) as printed and with the
-/// sampled-data options, the inverse-model law, and Arimoto's PD-type ILC.
+/// sampled-data options, the inverse-model law, Arimoto's PD-type ILC and the norm-optimal law.
 pub fn variants() -> Vec<Variant> {
     let paper = Learning::default();
     let inverse = Learning {
@@ -108,6 +108,14 @@ pub fn variants() -> Vec<Variant> {
             learning: Learning {
                 law: Law::Arimoto,
                 ..paper.clone()
+            },
+        },
+        Variant {
+            name: "norm_optimal",
+            description: "norm-optimal law, default weights (q = 1, r = 1e-16, s = 0)",
+            learning: Learning {
+                law: Law::NormOptimal(NormOptimalSpec::default()),
+                ..paper
             },
         },
     ]
