@@ -52,7 +52,7 @@ pub enum NormOptimalError {
     /// The loop could not be linearised about the recorded trajectory.
     #[error("the norm-optimal law could not linearise the loop: {0}")]
     Lifted(#[from] LiftedError),
-    /// Some R + BᵀSB of the solve is not positive definite (possible only with r = 0).
+    /// Some R + BᵀSB of the solve is not positive definite (possible only with r = s = 0).
     #[error(
         "the norm-optimal solve is singular (learning.norm_optimal.r = 0 on a joint whose \
              input does not reach its error within a step)"
@@ -299,8 +299,9 @@ mod tests {
 
     /// The two sweeps give the minimiser of the dense normal equations
     /// (PᵀQP + R + DᵀSD) Δ = −PᵀQe, P built column by column from the forward sweep and D the
-    /// differences Δ_i − Δ_{i−1}, on 30 steps of the paper's arm with weights per joint. 1e-6 relative: the normal matrix's condition number (about 1e6 here)
-    /// times the rounding of its entries.
+    /// differences Δ_i − Δ_{i−1}, on 30 steps of the paper's arm with weights per joint. Bound:
+    /// every entry within 1e-9 of the largest (measured 6e-13: the dense solve's rounding, its
+    /// matrix's entries spanning six decades; the margin covers other BLAS orders).
     #[test]
     fn sweeps_give_the_dense_minimiser() {
         let trajectory = Trajectory::new(0.03, &Trajectory::PAPER_START, &Trajectory::PAPER_TRAVEL);
@@ -365,6 +366,6 @@ mod tests {
             s: &sw,
         };
         let got = DVector::from_vec(minimise(&system, &output, cost, &e).unwrap());
-        approx::assert_relative_eq!(got, want, max_relative = 1e-6, epsilon = 1e-9 * want.amax());
+        approx::assert_abs_diff_eq!(got, want, epsilon = 1e-9 * want.amax());
     }
 }
