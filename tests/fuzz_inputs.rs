@@ -13,7 +13,7 @@ use mj_ilc::plant::{check_arm_model, MujocoPlant, Plant};
 use mj_ilc::scenario::Scenario;
 
 /// Keys of the scenario at every level, so random documents reach deep into it.
-const KEYS: [&str; 24] = [
+const KEYS: [&str; 26] = [
     "plant",
     "model",
     "nominal",
@@ -35,6 +35,8 @@ const KEYS: [&str; 24] = [
     "learning",
     "law",
     "lead_samples",
+    "norm_optimal",
+    "r",
     "limits",
     "tau_max",
     "noise",
@@ -59,6 +61,7 @@ fn json() -> impl Strategy<Value = serde_json::Value> {
         prop_oneof![
             Just("paper"),
             Just("inverse_model"),
+            Just("norm_optimal"),
             Just("clip"),
             Just("x"),
             Just("")
