@@ -124,9 +124,14 @@ impl NormOptimalSpec {
     /// the error falls below 1e-10 rad within 5 iterations, large enough to keep the solve's
     /// matrices R + BᵀSB far from singular.
     pub const DEFAULT_R: f64 = 1e-16;
-    /// The default s, 1/(N·m)²: none, for the fastest learning on a good model. A plant the
-    /// model overstates threefold at high frequency (`models/plants/distributed.xml`) needs
-    /// s ≈ 1e-9 (README, "Learning laws").
+    /// The default s, 1/(N·m)²: none, for the fastest learning on a good model. Measured
+    /// (20 iterations, each plant of `models/plants/` with and without the disturbance): with
+    /// s = 0 the error falls at every iteration on all but `distributed` (uniform rods, whose
+    /// inertia the model overstates threefold), which diverges after k = 3; with s = 1e-9 it
+    /// falls at every iteration on all of them, but the exact arm's error at k = 5 is 1.4e-7
+    /// rad instead of 2.6e-11. Under `models/scenarios/noisy.json`'s noise, s = 0 stays bounded
+    /// (1.1e-5 rad over 1000 iterations) but its torque peaks reach 1000 N·m, seven times the
+    /// noiseless ones; s = 1e-9 keeps them at 144 N·m (5.2e-6 rad at k = 1000).
     pub const DEFAULT_S: f64 = 0.0;
 }
 
