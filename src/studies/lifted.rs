@@ -240,7 +240,7 @@ pub fn nominal_step_factory(
     scenario: &ValidScenario,
     model: &Arc<Model>,
 ) -> Result<impl Fn() -> Result<NominalStep, LiftedError> + Sync, LiftedStudyError> {
-    let form = match scenario.learning.law {
+    let form = match &scenario.learning.law {
         Law::Paper => FeedbackForm::ModelBased,
         Law::Arimoto => FeedbackForm::Pd,
         other => {
