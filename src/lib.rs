@@ -39,8 +39,10 @@
 //! | build the controller's model | [`scenario::Scenario::nominal_model`], [`dynamics::RigidBodyModel::new`], [`dynamics::ChainDescription::from_json_file`] |
 //! | build the pieces and run | [`scenario::ValidScenario::controller`], [`scenario::ValidScenario::setup`], [`experiment::run`] (or [`scenario::ValidScenario::run_on`]) |
 //! | run with the d̂ check | [`study::run`], [`study::DhatCheck`] |
-//! | studies | [`studies::robustness::Robustness`], [`studies::compare::run_all`], [`studies::eta_limit::Search`], [`studies::bench::loop_speeds`], [`analysis::conditions::assess`] |
+//! | studies | [`studies::robustness::Robustness`], [`studies::compare::run_all`], [`studies::eta_limit::Search`], [`studies::bench::loop_speeds`], [`analysis::conditions::assess`], [`studies::sweep::Sweep`] |
+//! | predict before running: the lifted system | [`studies::lifted::analyse`], [`control::lifted::LinearLoop`], [`control::lifted::IterationMap`], [`control::lifted::induced_norm`] |
 //! | write what a person reads | [`report::RunFiles`], [`report::tables`], [`report::plots::write_figure`] |
+//! | see the arm move | [`report::RunFiles::with_video`], [`report::motion::write_video`], [`report::motion::write_still`], [`mujoco::Renderer`] |
 //!
 //! Without the default `cli` feature the library leaves out the command line's dependencies
 //! (clap, indicatif).

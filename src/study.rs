@@ -98,6 +98,13 @@ pub enum RunWarning {
         /// Samples of k = 1 at which the joint was saturated.
         saturated_samples: u32,
     },
+    /// The learning law could not make some of its updates (see
+    /// [`crate::control::LearningLaw::trouble`]).
+    #[error("{message}")]
+    Learning {
+        /// What failed, in one line.
+        message: String,
+    },
     /// The plant's motor clamps harder than the controller knows, so the torque applied is not
     /// always the one the controller recorded.
     #[error(
@@ -270,6 +277,9 @@ pub fn run(
     let limits = controller.torque_limits();
     if let (Some(limits), Some(first)) = (limits, outcome.iterations.first()) {
         warnings.extend(demand_warnings(first, limits));
+    }
+    if let Some(message) = controller.learning_trouble() {
+        warnings.push(RunWarning::Learning { message });
     }
     Ok(Study {
         outcome,

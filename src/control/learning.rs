@@ -81,6 +81,13 @@ pub trait LearningLaw: Send + std::fmt::Debug {
     fn learns(&self) -> bool {
         true
     }
+
+    /// Updates the law could not make, in one line, or `None`: a law whose update can fail
+    /// (the norm-optimal law's linearisation or solve) says so here rather than learning nothing
+    /// in silence; the run reports it as a warning.
+    fn trouble(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Law (17): Δ = η z with z = ė + σe (also Arimoto's PD-type update).
@@ -232,6 +239,11 @@ struct Limits {
 }
 
 impl Learner {
+    /// What the law could not do (see [`LearningLaw::trouble`]).
+    pub fn trouble(&self) -> Option<String> {
+        self.law.trouble()
+    }
+
     /// d̂ = 0 at every sample; `record` holds q̈_d(t_i) and sets n and the number of samples.
     /// The options must be valid (0 < qfilter_hz < 1/(2 dt), 0 ≤ forgetting < 1, lead ≤ N).
     pub fn new(law: Box<dyn LearningLaw>, options: LearningOptions, record: Record) -> Self {

@@ -84,6 +84,11 @@ pub trait Controller: Send {
     fn torque_limits(&self) -> Option<&TorqueLimits> {
         None
     }
+
+    /// Updates its learning law could not make, in one line (see [`LearningLaw::trouble`]).
+    fn learning_trouble(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Where the feed-forward torque of law (16) comes from.
@@ -246,5 +251,9 @@ impl Controller for DobIlc {
 
     fn torque_limits(&self) -> Option<&TorqueLimits> {
         self.limits.as_ref()
+    }
+
+    fn learning_trouble(&self) -> Option<String> {
+        self.learner.trouble()
     }
 }

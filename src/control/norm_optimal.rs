@@ -73,6 +73,10 @@ pub struct NormOptimalLaw {
     /// Δ per joint and sample, n × (N + 1), N·m.
     delta: DMatrix<f64>,
     last: Result<SolveReport, NormOptimalError>,
+    /// Updates so far, and those that failed with the first failure's reason.
+    updates: usize,
+    failed: usize,
+    first_failure: Option<(usize, String)>,
 }
 
 impl NormOptimalLaw {
@@ -104,6 +108,9 @@ impl NormOptimalLaw {
                 linearise_seconds: 0.0,
                 solve_seconds: 0.0,
             }),
+            updates: 0,
+            failed: 0,
+            first_failure: None,
         })
     }
 
@@ -175,6 +182,23 @@ impl LearningLaw for NormOptimalLaw {
             }
             report
         });
+        self.updates += 1;
+        if let Err(e) = &self.last {
+            self.failed += 1;
+            if self.first_failure.is_none() {
+                self.first_failure = Some((self.updates, e.to_string()));
+            }
+        }
+    }
+
+    fn trouble(&self) -> Option<String> {
+        self.first_failure.as_ref().map(|(k, why)| {
+            format!(
+                "the norm-optimal update failed after {} of {} iterations (first after k = {k}: \
+                 {why}); d̂ was left unchanged then",
+                self.failed, self.updates
+            )
+        })
     }
 
     fn correction(
@@ -296,6 +320,42 @@ mod tests {
     use super::*;
     use crate::control::{FeedbackForm, Gains};
     use crate::dynamics::ArmParams;
+
+    /// An update that cannot be made (here: a record whose state is not finite, so the loop
+    /// cannot be linearised about it) leaves d̂ unchanged and is reported by `trouble`, with the
+    /// count and the first reason, rather than learning nothing in silence.
+    #[test]
+    fn a_failed_update_is_reported_not_silent() {
+        let trajectory = Trajectory::new(0.01, &Trajectory::PAPER_START, &Trajectory::PAPER_TRAVEL);
+        let weights = NormOptimalWeights {
+            q: vec![1.0; 2],
+            r: vec![1e-16; 2],
+            s: vec![0.0; 2],
+        };
+        let mut law = NormOptimalLaw::new(
+            FeedbackLaw::new(FeedbackForm::ModelBased, Gains::paper(2)),
+            &ArmParams::PAPER,
+            trajectory,
+            1e-3,
+            weights,
+        )
+        .unwrap();
+        assert_eq!(law.trouble(), None);
+        let mut record = Record::new(1e-3, DMatrix::zeros(2, 11));
+        record.q.fill(f64::NAN);
+        let dhat = DMatrix::zeros(2, 11);
+        let mut model = ArmParams::PAPER;
+        law.prepare(&record, &dhat, &mut model);
+        let mut out = DVector::from_element(2, 7.0);
+        law.correction(&record, 3, &mut model, &mut out);
+        assert_eq!(
+            out.as_slice(),
+            &[0.0, 0.0],
+            "no change learned from a failed update"
+        );
+        let said = law.trouble().expect("the failure is reported");
+        assert!(said.contains("failed after 1 of 1 iterations"), "{said}");
+    }
 
     /// The two sweeps give the minimiser of the dense normal equations
     /// (PᵀQP + R + DᵀSD) Δ = −PᵀQe, P built column by column from the forward sweep and D the
