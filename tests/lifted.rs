@@ -271,6 +271,37 @@ fn lifted_command_prints_json_and_refuses_bad_input() {
     for f in ["lifted.json", "lifted.png", "lifted.svg", "manifest.json"] {
         assert!(dir.path().join("out").join(f).is_file(), "{f}");
     }
+    // An n-joint scenario sets a Q-filter, which the analysis refuses; `--no-qfilter` clears it.
+    let planar3 = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/scenarios/planar3_exact.json"
+    );
+    let quick = [
+        "--duration",
+        "0.2",
+        "--horizon",
+        "20",
+        "--points",
+        "3",
+        "--no-measure",
+    ];
+    let mut args = vec!["lifted", "--config", planar3, "--out", "p3"];
+    args.extend_from_slice(&quick);
+    let o = common::mj_ilc(dir.path(), &args);
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+    assert!(
+        common::stderr(&o).contains("--no-qfilter"),
+        "{}",
+        common::stderr(&o)
+    );
+    args.push("--no-qfilter");
+    let o = common::mj_ilc(dir.path(), &args);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    assert!(
+        common::stdout(&o).contains("n = 3 joints"),
+        "{}",
+        common::stdout(&o)
+    );
     let cases: [(&[&str], &str); 4] = [
         (&["--leads", "2"], "--leads 2: expected 0 or 1"),
         (&["--low", "10", "--high", "1"], "--low 10 --high 1"),

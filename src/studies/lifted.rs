@@ -255,7 +255,7 @@ pub fn nominal_step_factory(
         return Err(LiftedStudyError::Unsupported(
             "learning.qfilter_hz: the zero-phase Q-filter is not causal, so the iteration map \
              is no longer block triangular; the lifted analysis leaves it out (remove the key, \
-             or give --without-qfilter to analyse the law without it)"
+             or give --no-qfilter to analyse the law without it)"
                 .into(),
         ));
     }

@@ -46,11 +46,6 @@ pub struct LiftedArgs {
     #[arg(long)]
     no_measure: bool,
 
-    /// Analyse (and measure) the scenario's law without its Q-filter: the zero-phase filter is
-    /// not causal, so with it the iteration map is not block triangular and is not analysed
-    #[arg(long)]
-    without_qfilter: bool,
-
     /// Print lifted.json's content to stdout instead of the table
     #[arg(long)]
     json: bool,
@@ -86,13 +81,10 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
              triangular, so that ρ is exact)"
         )));
     }
-    let mut scenario = with_flags(&args.scenario, args.model.as_deref())?;
-    if args.without_qfilter {
-        if let Some(hz) = scenario.learning.qfilter_hz.take() {
-            errln!("analysing the law without its {hz} Hz Q-filter (--without-qfilter)");
-        }
-    }
-    let scenario = validated(&args.scenario, scenario)?;
+    let scenario = validated(
+        &args.scenario,
+        with_flags(&args.scenario, args.model.as_deref())?,
+    )?;
     let model =
         load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
     let options = Options {

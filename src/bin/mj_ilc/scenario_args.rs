@@ -53,6 +53,10 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "HZ", value_parser = positive_number)]
     qfilter_hz: Option<f64>,
 
+    /// No Q-filter, even if the scenario file sets one
+    #[arg(long, conflicts_with = "qfilter_hz")]
+    no_qfilter: bool,
+
     /// Forgetting factor α in d̂ ← (1 − α) d̂ + Δ, in [0, 1) [default: 0]
     #[arg(long, value_name = "ALPHA")]
     forgetting: Option<f64>,
@@ -153,7 +157,11 @@ pub fn with_flags(args: &ScenarioArgs, model: Option<&Path>) -> Result<Scenario,
     }
     l.lead_samples = args.lead_samples.unwrap_or(l.lead_samples);
     l.anti_windup = args.anti_windup.unwrap_or(l.anti_windup);
-    l.qfilter_hz = args.qfilter_hz.or(l.qfilter_hz);
+    l.qfilter_hz = if args.no_qfilter {
+        None
+    } else {
+        args.qfilter_hz.or(l.qfilter_hz)
+    };
     l.forgetting = args.forgetting.unwrap_or(l.forgetting);
     if let Some(g) = args.gamma {
         match &mut l.law {
