@@ -283,9 +283,14 @@ pub(crate) fn temp_beside(path: &Path) -> std::io::Result<tempfile::TempPath> {
         ".{}.",
         path.file_name().unwrap_or_default().to_string_lossy()
     );
+    // Readable by others as a file written directly would be (0666 less the umask, which the
+    // kernel applies): tempfile's own default, 0600, left summary.json, the traces, the page and
+    // the video unreadable to a web server serving the report, beside figures that were not.
+    use std::os::unix::fs::PermissionsExt as _;
     Ok(tempfile::Builder::new()
         .prefix(&prefix)
         .suffix(".tmp")
+        .permissions(std::fs::Permissions::from_mode(0o666))
         .tempfile_in(dir)?
         .into_temp_path())
 }

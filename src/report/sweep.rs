@@ -244,8 +244,11 @@ impl SweepDir {
                 }
             }
         }
+        // 0777 less the umask, as a folder made directly would be (tempfile's default is 0700).
+        use std::os::unix::fs::PermissionsExt as _;
         let staging = tempfile::Builder::new()
             .prefix(&prefix)
+            .permissions(std::fs::Permissions::from_mode(0o777))
             .tempdir_in(&cases)
             .map_err(|source| OutputError::Folder {
                 path: cases.clone(),
