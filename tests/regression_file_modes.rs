@@ -28,11 +28,7 @@ fn modes(dir: &Path) -> Vec<(String, u32)> {
 #[test]
 fn written_files_follow_the_umask_like_any_other() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("s.json"),
-        r#"{"base": {"iterations": 1, "trajectory": {"duration": 0.1}}, "axes": {"gains.eta": [1, 2]}}"#,
-    )
-    .unwrap();
+    common::write_tiny_sweep(dir.path());
     for (umask, file, folder) in [("022", 0o644, 0o755), ("077", 0o600, 0o700)] {
         let run = dir.path().join(format!("run{umask}"));
         let sweep = dir.path().join(format!("sweep{umask}"));

@@ -21,11 +21,7 @@ fn dev_full() -> File {
 #[test]
 fn stdout_on_a_full_device_is_an_error_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("s.json"),
-        r#"{"base": {"iterations": 1, "trajectory": {"duration": 0.1}}, "axes": {"gains.eta": [1, 2]}}"#,
-    )
-    .unwrap();
+    common::write_tiny_sweep(dir.path());
     let cases: [&[&str]; 7] = [
         &["--iterations", "1"],
         &[

@@ -165,3 +165,13 @@ pub fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
     buf.truncate(info.buffer_size());
     (info.width, info.height, buf)
 }
+
+/// Writes `dir/s.json`: a two-case sweep (η = 1, 2) of one 0.1 s iteration each, for tests that
+/// need a sweep file and not its results.
+pub fn write_tiny_sweep(dir: &Path) {
+    std::fs::write(
+        dir.join("s.json"),
+        r#"{"base": {"iterations": 1, "trajectory": {"duration": 0.1}}, "axes": {"gains.eta": [1, 2]}}"#,
+    )
+    .unwrap();
+}
