@@ -8,6 +8,7 @@ mod common;
 use std::sync::Arc;
 
 use mj_ilc::analysis::lifted::{induced_norm, simulate_outputs, IterationMap, LinearLoop, Output};
+use mj_ilc::control::ZeroPhaseLowPass;
 use mj_ilc::mujoco::Model;
 use mj_ilc::plant::load_arm_model;
 use mj_ilc::scenario::{PerJoint, Scenario, ValidScenario};
@@ -101,20 +102,71 @@ fn the_adjoint_is_the_transpose() {
         let b = dot(&x, &system.adjoint(&output, &y));
         assert!((a - b).abs() <= 1e-12 * a.abs().max(b.abs()), "{a} vs {b}");
     }
-    for lead in [0, 1] {
+    // With a Q-filter the state also holds d̂(t_N) (N + 1 samples), and the filter's adjoint is
+    // not the filter (its steady-state starts): both are checked here, with forgetting and a
+    // lead that reads two samples ahead.
+    let filter = Some(ZeroPhaseLowPass::new(20.0, s.dt));
+    for (lead, forgetting, filter) in [(0, 0.0, None), (1, 0.0, None), (2, 0.02, filter)] {
         let map = IterationMap {
             system: &system,
             z: Output::z(&[120.0, 120.0]),
             eta: vec![3.0, 3.0],
             lead,
-            forgetting: 0.0,
+            forgetting,
+            filter,
         };
-        let w = vector(steps * n, 3);
+        let x = vector(map.dim(), 4);
+        let w = vector(map.dim(), 3);
         let a = dot(&map.apply(&x), &w);
         let b = dot(&x, &map.adjoint(&w));
         assert!(
             (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
             "lead {lead}: {a} vs {b}"
+        );
+    }
+}
+
+/// With a 20 Hz Q-filter, forgetting α = 0.02 and lead 1 (the n-joint scenarios' options, the
+/// paper's arm), the linear map's run predicts each of the 20 MuJoCo iterations' RMS error
+/// within 1 % (k = 1 is 0.4 % off on the bare law: the first iteration's 1e-2 rad error is where
+/// the loop is least linear). The converged error is not zero here (forgetting and the filter
+/// both keep d̂ off Ĝ + d): a map that left out the offset b of δd̂_{k+1} = T δd̂_k + b would
+/// predict an error falling to zero, and fail from about k = 10.
+#[test]
+fn the_linear_map_predicts_a_run_with_q_filter_and_forgetting() {
+    let (s, model) = paper(4.0);
+    let s = s
+        .with(|c| {
+            c.learning.qfilter_hz = Some(20.0);
+            c.learning.forgetting = 0.02;
+            c.learning.lead_samples = 1;
+        })
+        .unwrap();
+    let options = Options {
+        leads: vec![1],
+        horizon: 20,
+        low: 1.0,
+        high: 10.0,
+        tolerance: 0.5,
+        points: 2,
+        measure: false,
+    };
+    let result = analyse(&s, &model, &options).unwrap();
+    let predicted = &result.leads[0].at_scenario_eta.predicted_rms;
+    assert_eq!(result.leads[0].at_scenario_eta.rho, None, "not triangular");
+    let run = mj_ilc::study::run_outcome(&s, &model, &mut |_, _| {}).unwrap();
+    let measured: Vec<f64> = run.iterations.iter().map(|i| i.rms_error).collect();
+    assert_eq!(predicted.len(), measured.len());
+    let last = measured.last().unwrap();
+    assert!(
+        *last > 0.02 * measured[0],
+        "the run converges to a floor, not to zero: {last}"
+    );
+    for (k, (p, m)) in predicted.iter().zip(&measured).enumerate() {
+        assert!(
+            (p / m - 1.0).abs() <= 0.01,
+            "k = {}: predicted {p}, measured {m}",
+            k + 1
         );
     }
 }
@@ -135,6 +187,7 @@ fn norm_and_spectral_radius_match_the_dense_map() {
             eta: vec![eta, eta],
             lead,
             forgetting: 0.0,
+            filter: None,
         };
         let mut dense = nalgebra::DMatrix::zeros(dim, dim);
         for c in 0..dim {
@@ -216,7 +269,7 @@ fn the_predicted_eta_limits_are_the_measured_ones() {
     assert!((p1 / 18.4 - 1.0).abs() <= 0.15, "lead 1 predicted {p1}");
     assert!((p0 / 2.25 - 1.0).abs() <= 0.15, "lead 0 predicted {p0}");
     assert_eq!(lead0.eta_max_rho, None);
-    assert!(lead0.curve.iter().all(|p| p.rho == 1.0));
+    assert!(lead0.curve.iter().all(|p| p.rho == Some(1.0)));
     assert_eq!(lead0.eta_max_norm, None, "lead 0: ‖T‖ ≥ 1 for every η");
     let norm1 = lead1.eta_max_norm.unwrap();
     let rho1 = lead1.eta_max_rho.unwrap();
@@ -271,12 +324,18 @@ fn lifted_command_prints_json_and_refuses_bad_input() {
     for f in ["lifted.json", "lifted.png", "lifted.svg", "manifest.json"] {
         assert!(dir.path().join("out").join(f).is_file(), "{f}");
     }
-    // An n-joint scenario sets a Q-filter, which the analysis refuses; `--no-qfilter` clears it.
+    // An n-joint scenario, with the Q-filter it sets: ρ is not computed there (the map is not
+    // triangular), the norm and the linear map's run are.
     let planar3 = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/models/scenarios/planar3_exact.json"
     );
-    let quick = [
+    let args = [
+        "lifted",
+        "--config",
+        planar3,
+        "--out",
+        "p3",
         "--duration",
         "0.2",
         "--horizon",
@@ -284,32 +343,29 @@ fn lifted_command_prints_json_and_refuses_bad_input() {
         "--points",
         "3",
         "--no-measure",
+        "--leads",
+        "1,2",
+        "--json",
     ];
-    let mut args = vec!["lifted", "--config", planar3, "--out", "p3"];
-    args.extend_from_slice(&quick);
-    let o = common::mj_ilc(dir.path(), &args);
-    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
-    assert!(
-        common::stderr(&o).contains("--no-qfilter"),
-        "{}",
-        common::stderr(&o)
-    );
-    args.push("--no-qfilter");
     let o = common::mj_ilc(dir.path(), &args);
     assert!(o.status.success(), "{}", common::stderr(&o));
-    assert!(
-        common::stdout(&o).contains("n = 3 joints"),
-        "{}",
-        common::stdout(&o)
-    );
-    let cases: [(&[&str], &str); 4] = [
-        (&["--leads", "2"], "--leads 2: expected 0 or 1"),
+    let json: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    assert_eq!(json["joints"], 3, "{json}");
+    for lead in json["leads"].as_array().unwrap() {
+        assert!(lead["at_scenario_eta"]["rho"].is_null(), "{lead}");
+        assert!(lead["at_scenario_eta"]["norm"].as_f64().unwrap() > 0.0);
+        assert!(lead["eta_max_predicted"].as_f64().is_some(), "{lead}");
+    }
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["--leads", "101"],
+            "--leads 101: expected at most the 100 steps",
+        ),
         (&["--low", "10", "--high", "1"], "--low 10 --high 1"),
         (
             &["--law", "inverse_model"],
             "learning.law = \"inverse_model\"",
         ),
-        (&["--qfilter-hz", "20"], "learning.qfilter_hz"),
     ];
     for (args, message) in cases {
         let mut all = vec![

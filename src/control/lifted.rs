@@ -20,7 +20,7 @@
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
-use crate::control::{FeedbackInput, FeedbackLaw};
+use crate::control::{FeedbackInput, FeedbackLaw, ZeroPhaseLowPass};
 use crate::dynamics::NominalModel;
 use crate::plant::{AnalyticPlant, Plant};
 use crate::trajectory::{Reference, Trajectory};
@@ -382,9 +382,14 @@ fn jacobians(
     Ok((a, b))
 }
 
-/// Law (17)'s iteration map on the inputs u_0 … u_{N−1}: δd̂_{k+1} = T δd̂_k with
-/// T = (1 − α) I + diag(η) S_ℓ P_z, where P_z is the lifted map to z = ė + σe, S_ℓ the lead
-/// (input i reads z at t_{min(i+ℓ, N)}, as the learner does) and α the forgetting.
+/// Law (17)'s iteration map: δd̂_{k+1} = T δd̂_k + b with T = (1 − α) I + diag(η) S_ℓ P_z,
+/// where P_z is the lifted map to z = ė + σe, S_ℓ the lead (sample i reads z at
+/// t_{min(i+ℓ, N)}, as the learner does) and α the forgetting; with a Q-filter F,
+/// T = F ((1 − α) I + diag(η) S_ℓ P_z), as the learner filters d̂ after each update.
+///
+/// Its state: the inputs u_0 … u_{N−1} without a Q-filter. With one, also d̂(t_N): it is never
+/// applied, but the filter carries it into the samples before it, so it is part of the state
+/// (N + 1 samples; [`Self::dim`]). b ([`Self::offset`]) is zero without forgetting or filter.
 #[derive(Debug, Clone)]
 pub struct IterationMap<'a> {
     /// The linearised loop.
@@ -397,21 +402,41 @@ pub struct IterationMap<'a> {
     pub lead: usize,
     /// The forgetting α.
     pub forgetting: f64,
+    /// The zero-phase Q-filter applied to d̂ after each update, if any.
+    pub filter: Option<ZeroPhaseLowPass>,
 }
 
 impl IterationMap<'_> {
+    /// Samples in the state: N, or N + 1 with a Q-filter.
+    pub fn samples(&self) -> usize {
+        self.system.steps() + usize::from(self.filter.is_some())
+    }
+
+    /// The state's length, n per sample.
+    pub fn dim(&self) -> usize {
+        self.samples() * self.system.dof()
+    }
+
     /// T v.
     pub fn apply(&self, v: &[f64]) -> Vec<f64> {
         let n = self.system.dof();
         let steps = self.system.steps();
-        let z = self.system.apply(&self.z, v);
+        assert_eq!(
+            v.len(),
+            self.dim(),
+            "one entry per joint and sample of the state"
+        );
+        let z = self.system.apply(&self.z, &v[..steps * n]);
         let keep = 1.0 - self.forgetting;
-        let mut out = vec![0.0; steps * n];
-        for i in 0..steps {
+        let mut out = vec![0.0; v.len()];
+        for i in 0..self.samples() {
             let src = (i + self.lead).min(steps);
             for j in 0..n {
                 out[i * n + j] = keep * v[i * n + j] + self.eta[j] * z[src * n + j];
             }
+        }
+        if let Some(f) = &self.filter {
+            f.apply_strided(&mut out, n);
         }
         out
     }
@@ -420,8 +445,17 @@ impl IterationMap<'_> {
     pub fn adjoint(&self, w: &[f64]) -> Vec<f64> {
         let n = self.system.dof();
         let steps = self.system.steps();
+        assert_eq!(
+            w.len(),
+            self.dim(),
+            "one entry per joint and sample of the state"
+        );
+        let mut w = w.to_vec();
+        if let Some(f) = &self.filter {
+            f.adjoint_strided(&mut w, n);
+        }
         let mut shifted = vec![0.0; (steps + 1) * n];
-        for i in 0..steps {
+        for i in 0..self.samples() {
             let src = (i + self.lead).min(steps);
             for j in 0..n {
                 shifted[src * n + j] += self.eta[j] * w[i * n + j];
@@ -429,14 +463,39 @@ impl IterationMap<'_> {
         }
         let back = self.system.adjoint(&self.z, &shifted);
         let keep = 1.0 - self.forgetting;
-        back.iter().zip(w).map(|(b, w)| keep * w + b).collect()
+        let mut out: Vec<f64> = w.iter().map(|w| keep * w).collect();
+        for (o, b) in out.iter_mut().zip(&back) {
+            *o += b;
+        }
+        out
+    }
+
+    /// b of δd̂_{k+1} = T δd̂_k + b, for `target` the feed-forward that zeroes the linearised
+    /// error (d̂_∞ without forgetting or filter; [`Self::dim`] entries): the learner updates d̂,
+    /// not δd̂, so d̂ = δd̂ + target gives b = F((1 − α) target) − target. Zero without either.
+    pub fn offset(&self, target: &[f64]) -> Vec<f64> {
+        assert_eq!(
+            target.len(),
+            self.dim(),
+            "one entry per joint and sample of the state"
+        );
+        let keep = 1.0 - self.forgetting;
+        let mut kept: Vec<f64> = target.iter().map(|t| keep * t).collect();
+        if let Some(f) = &self.filter {
+            f.apply_strided(&mut kept, self.system.dof());
+        }
+        kept.iter().zip(target).map(|(k, t)| k - t).collect()
     }
 
     /// The spectral radius of T, exactly, where T is block lower triangular: for lead 0 (input
     /// i reads z_i, which only earlier inputs move) ρ = 1 − α whatever η; for lead 1 the
     /// diagonal blocks are (1 − α) I + diag(η) ∂z_{i+1}/∂u_i, and ρ is the largest modulus of
-    /// their eigenvalues. `None` for longer leads, where T is not triangular.
+    /// their eigenvalues. `None` for longer leads or with a Q-filter, where T is not
+    /// triangular.
     pub fn spectral_radius(&self) -> Option<f64> {
+        if self.filter.is_some() {
+            return None;
+        }
         let keep = 1.0 - self.forgetting;
         match self.lead {
             0 => Some(keep.abs()),
@@ -478,7 +537,7 @@ impl IterationMap<'_> {
     /// 0 < s < −2 Re μ / |μ|², so the limit is the smallest of these. `None` if some μ has
     /// Re μ ≥ 0 (no s works) or the lead is not 1.
     pub fn rho_limit_scale(&self) -> Option<f64> {
-        if self.lead != 1 || self.forgetting != 0.0 {
+        if self.lead != 1 || self.forgetting != 0.0 || self.filter.is_some() {
             return None;
         }
         let mut limit = f64::INFINITY;
@@ -503,7 +562,7 @@ impl IterationMap<'_> {
 /// step is one forward and one adjoint sweep. Stops when the largest Ritz value changes by
 /// less than `tolerance` relative, or after `max_steps`.
 pub fn induced_norm(map: &IterationMap<'_>, max_steps: usize, tolerance: f64) -> (f64, usize) {
-    let dim = map.system.steps() * map.system.dof();
+    let dim = map.dim();
     // A pseudo-random start (fixed seed: the same figure every time), which has a component
     // along every singular vector almost surely; a smooth start missed the largest one.
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0x11fed);

@@ -44,6 +44,43 @@ impl ZeroPhaseLowPass {
         }
     }
 
+    /// Filters each joint of `signal`, sample-major with `stride` joints (sample i of joint j at
+    /// `i * stride + j`), in place: the same operator as [`Self::apply`].
+    pub fn apply_strided(&self, signal: &mut [f64], stride: usize) {
+        for j in 0..stride {
+            self.pass(signal.iter_mut().skip(j).step_by(stride));
+            self.pass(signal.iter_mut().skip(j).step_by(stride).rev());
+        }
+    }
+
+    /// The adjoint (transpose) of [`Self::apply_strided`], in place: ⟨F x, y⟩ = ⟨x, Fᵀ y⟩. Not F
+    /// itself: the steady-state starts make F not symmetric at the ends.
+    pub fn adjoint_strided(&self, signal: &mut [f64], stride: usize) {
+        for j in 0..stride {
+            // F = B A (A forward, B backward); Fᵀ = Aᵀ Bᵀ.
+            self.adjoint_pass(signal.iter_mut().skip(j).step_by(stride).rev());
+            self.adjoint_pass(signal.iter_mut().skip(j).step_by(stride));
+        }
+    }
+
+    /// The adjoint of [`Self::pass`] over the same samples (in the order the pass takes them):
+    /// reverse mode through the recursion, from the last sample to the first, whose steady-state
+    /// start then adds its share.
+    fn adjoint_pass<'a>(&self, samples: impl DoubleEndedIterator<Item = &'a mut f64>) {
+        let (mut z1, mut z2) = (0.0, 0.0);
+        let mut first = None;
+        for x in samples.rev() {
+            let y = *x - self.a1 * z1 - self.a2 * z2;
+            *x = self.b0 * y + self.b1 * z1 + self.b2 * z2;
+            z2 = z1;
+            z1 = y;
+            first = Some(x);
+        }
+        if let Some(x) = first {
+            *x += (1.0 - self.b0) * z1 + (self.b2 - self.a2) * z2;
+        }
+    }
+
     /// One causal pass (transposed direct form II), starting in the steady state of the first
     /// sample: z1 = (1 − b0)x₀, z2 = (b2 − a2)x₀ make y = x₀ for a constant input.
     fn pass<'a>(&self, samples: impl Iterator<Item = &'a mut f64>) {
@@ -80,6 +117,38 @@ mod tests {
 
     fn peak(x: &[f64]) -> f64 {
         x.iter().map(|v| v.abs()).fold(0.0, f64::max)
+    }
+
+    /// The strided filter is the matrix one, and its adjoint the transpose: ⟨F x, y⟩ = ⟨x, Fᵀ y⟩
+    /// on 3 joints × 500 samples of pseudo-random data, to 1e-12 relative (rounding of sums of
+    /// 1500 terms of size 1).
+    #[test]
+    fn strided_filter_matches_and_its_adjoint_is_the_transpose() {
+        let f = ZeroPhaseLowPass::new(20.0, 1e-3);
+        let (n, len) = (3, 500);
+        let data = |seed: f64| -> Vec<f64> {
+            (0..n * len)
+                .map(|k| ((k as f64 + seed) * 0.7137).sin() + 0.3 * ((k as f64) * seed).cos())
+                .collect()
+        };
+        let (x, y) = (data(1.3), data(2.9));
+        let mut fx = x.clone();
+        f.apply_strided(&mut fx, n);
+        let mut matrix = DMatrix::from_fn(n, len, |j, i| x[i * n + j]);
+        f.apply(&mut matrix);
+        for i in 0..len {
+            for j in 0..n {
+                assert_eq!(fx[i * n + j], matrix[(j, i)]);
+            }
+        }
+        let mut fty = y.clone();
+        f.adjoint_strided(&mut fty, n);
+        let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(p, q)| p * q).sum() };
+        let (left, right) = (dot(&fx, &y), dot(&x, &fty));
+        assert!(
+            (left - right).abs() <= 1e-12 * left.abs().max(1.0),
+            "{left} vs {right}"
+        );
     }
 
     /// A constant passes exactly (the steady-state start): 1e-12, rounding over 4001 samples.

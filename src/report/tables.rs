@@ -229,8 +229,9 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     row(
         &mut out,
         "ρ < 1 (converges, after any transient)",
-        &|d| match (d.lead, d.eta_max_rho) {
-            (0, _) => "none (ρ = 1)".into(),
+        &|d| match (d.at_scenario_eta.rho, d.eta_max_rho) {
+            (None, _) => "not computed".into(),
+            (Some(r), None) if d.lead == 0 => format!("none (ρ = {r})"),
             (_, v) => cell(v),
         },
     );
@@ -275,7 +276,11 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     if let Some(d) = l.leads.first() {
         let _ = writeln!(out, "at the scenario's η = {}:", d.at_scenario_eta.eta);
     }
-    row(&mut out, "ρ", &|d| format!("{:.6}", d.at_scenario_eta.rho));
+    row(&mut out, "ρ", &|d| {
+        d.at_scenario_eta
+            .rho
+            .map_or("not computed".into(), |r| format!("{r:.6}"))
+    });
     row(&mut out, "‖T‖₂ (Lanczos)", &|d| {
         format!("{:.6}", d.at_scenario_eta.norm)
     });
@@ -326,7 +331,15 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
 fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
     let mut out = Vec::new();
     let measured = d.measured.as_ref().map(|m| m.bounded);
-    if d.lead == 0 {
+    if d.at_scenario_eta.rho.is_none() {
+        out.push(
+            "ρ not computed: with a Q-filter, or a lead of 2 samples or more, T is not block \
+             triangular (the filter is not causal; the lead reads ahead), and its eigenvalues \
+             say little about a map this far from normal; the linear map's run is the \
+             prediction"
+                .into(),
+        );
+    } else if d.lead == 0 && d.at_scenario_eta.rho == Some(1.0) {
         out.push(
             "ρ = 1 for every η: input i is updated from z(t_i), which only earlier inputs move, \
              so the map is I plus a strictly lower triangular part. No η converges in the \

@@ -4,11 +4,13 @@
 //! beside what the tool measures (the `eta-limit` bisection over nonlinear MuJoCo runs, and the
 //! scenario's own run).
 //!
-//! The map, on the feed-forward's distance from its converged value δd̂_k = d̂_k − d̂_∞ (inputs
-//! u_0 … u_{N−1}): δd̂_{k+1} = T δd̂_k, T = (1 − α) I + diag(η) S_ℓ P_z, and the error
-//! E_k = P_e δd̂_k, with P_z, P_e the lifted maps to z = ė + σe and to e, S_ℓ the lead and α the
-//! forgetting. The first iteration starts from d̂_1 = 0, so δd̂_1 = −d̂_∞ = −(Ĝ(q_d) + d) along
-//! the reference: the whole run is predicted without simulating it.
+//! The map, on the feed-forward's distance δd̂_k = d̂_k − d* from the one that zeroes the
+//! linearised error, d* = Ĝ(q_d) + d (inputs u_0 … u_{N−1}, and d̂(t_N) with a Q-filter):
+//! δd̂_{k+1} = T δd̂_k + b, T = F((1 − α) I + diag(η) S_ℓ P_z), b = F((1 − α) d*) − d*, and the
+//! error E_k = P_e δd̂_k, with P_z, P_e the lifted maps to z = ė + σe and to e, S_ℓ the lead, α
+//! the forgetting and F the Q-filter (the identity without one; [`IterationMap`]). The first
+//! iteration starts from d̂_1 = 0, so δd̂_1 = −d*: the whole run is predicted without simulating
+//! it.
 
 use std::sync::Arc;
 
@@ -17,7 +19,7 @@ use serde::Serialize;
 use crate::analysis::lifted::{
     induced_norm, IterationMap, LiftedError, LinearLoop, NominalStep, Output,
 };
-use crate::control::{FeedbackForm, FeedbackLaw};
+use crate::control::{FeedbackForm, FeedbackLaw, ZeroPhaseLowPass};
 use crate::experiment::DIVERGING_FACTOR;
 use crate::mujoco::Model;
 use crate::scenario::{Law, ValidScenario};
@@ -34,7 +36,7 @@ const LANCZOS_TOLERANCE: f64 = 1e-10;
 /// What to compute.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Options {
-    /// Leads, samples (0 and 1: the maps for which ρ is exact).
+    /// Leads, samples (ρ is computed, exactly, for 0 and 1 without a Q-filter).
     pub leads: Vec<usize>,
     /// Iterations over which the predicted (and measured) run must stay bounded.
     pub horizon: usize,
@@ -73,8 +75,9 @@ pub enum LiftedStudyError {
 pub struct Point {
     /// η of the largest joint, N·m·s/rad.
     pub eta: f64,
-    /// Spectral radius of T (exact for leads 0 and 1).
-    pub rho: f64,
+    /// Spectral radius of T, exact where T is block triangular (leads 0 and 1, no Q-filter);
+    /// `None` elsewhere (not computed).
+    pub rho: Option<f64>,
     /// Induced 2-norm of T (Lanczos on TᵀT).
     pub norm: f64,
 }
@@ -110,8 +113,8 @@ pub struct Lead {
 pub struct AtEta {
     /// η of the largest joint.
     pub eta: f64,
-    /// Spectral radius.
-    pub rho: f64,
+    /// Spectral radius, where T is block triangular (`None`: not computed).
+    pub rho: Option<f64>,
     /// Induced 2-norm.
     pub norm: f64,
     /// The predicted run's largest growth of the RMS error over its smallest earlier value.
@@ -163,8 +166,12 @@ struct LinearModel {
     z: Output,
     eta_shape: Vec<f64>,
     forgetting: f64,
-    /// δd̂_1 = −(Ĝ(q_d) + d) on inputs 0 … N−1.
-    start: Vec<f64>,
+    filter: Option<ZeroPhaseLowPass>,
+    /// The feed-forward that zeroes the linearised error, Ĝ(q_d) + d, on the map's samples
+    /// (δd̂_1 = −target: the first iteration runs with d̂ = 0).
+    target: Vec<f64>,
+    /// b of δd̂_{k+1} = T δd̂_k + b (zero without forgetting or Q-filter).
+    offset: Vec<f64>,
 }
 
 impl LinearModel {
@@ -175,6 +182,7 @@ impl LinearModel {
             eta: self.eta_shape.iter().map(|s| s * eta).collect(),
             lead,
             forgetting: self.forgetting,
+            filter: self.filter,
         }
     }
 
@@ -183,17 +191,21 @@ impl LinearModel {
     fn predicted_rms(&self, lead: usize, eta: f64, iterations: usize) -> Vec<f64> {
         let map = self.map(lead, eta);
         let error = Output::error(self.system.dof());
-        let mut du = self.start.clone();
+        let inputs = self.system.steps() * self.system.dof();
+        let mut du: Vec<f64> = self.target.iter().map(|t| -t).collect();
         let mut out = Vec::with_capacity(iterations);
         let mut low = f64::INFINITY;
         for _ in 0..iterations {
-            let r = rms(&self.system.apply(&error, &du));
+            let r = rms(&self.system.apply(&error, &du[..inputs]));
             out.push(r);
             low = low.min(r);
             if !r.is_finite() || r > 1e3 * DIVERGING_FACTOR * low {
                 break;
             }
             du = map.apply(&du);
+            for (d, b) in du.iter_mut().zip(&self.offset) {
+                *d += b;
+            }
         }
         out
     }
@@ -231,11 +243,11 @@ fn largest(low: f64, high: f64, tolerance: f64, ok: impl Fn(f64) -> bool) -> Opt
 }
 
 /// A factory of the nominal closed loop's step for `scenario` on `model`'s joints (law (17) or
-/// Arimoto's form, the scenario's gains, trajectory and nominal model; no Q-filter), for
+/// Arimoto's form, the scenario's gains, trajectory and nominal model), for
 /// [`LinearLoop::along_reference`] and checks.
 ///
 /// # Errors
-/// A law the lifted map is not built for, a Q-filter, pieces that do not fit the model.
+/// A law the lifted map is not built for, pieces that do not fit the model.
 pub fn nominal_step_factory(
     scenario: &ValidScenario,
     model: &Arc<Model>,
@@ -251,14 +263,6 @@ pub fn nominal_step_factory(
             )))
         }
     };
-    if scenario.learning.qfilter_hz.is_some() {
-        return Err(LiftedStudyError::Unsupported(
-            "learning.qfilter_hz: the zero-phase Q-filter is not causal, so the iteration map \
-             is no longer block triangular; the lifted analysis leaves it out (remove the key, \
-             or give --no-qfilter to analyse the law without it)"
-                .into(),
-        ));
-    }
     let n = scenario.nominal_model(model).map_err(RunError::from)?.dof();
     let gains = scenario.gains.resolve(n).map_err(RunError::from)?;
     let trajectory = scenario.trajectory(n).map_err(RunError::from)?;
@@ -281,8 +285,8 @@ pub fn nominal_step_factory(
     })
 }
 
-/// Builds the linear model of `scenario` (law (17) or Arimoto's, no Q-filter) on `model`'s
-/// joints.
+/// Builds the linear model of `scenario` (law (17) or Arimoto's, with its forgetting and
+/// Q-filter) on `model`'s joints.
 fn linear_model(
     scenario: &ValidScenario,
     model: &Arc<Model>,
@@ -295,40 +299,43 @@ fn linear_model(
     let dt = scenario.dt;
     let steps = scenario.steps();
     let system = LinearLoop::along_reference(&make, steps)?;
+    let filter = scenario
+        .learning
+        .qfilter_hz
+        .map(|hz| ZeroPhaseLowPass::new(hz, dt));
+    let samples = steps + usize::from(filter.is_some());
     let mut step = make()?;
-    let mut start = Vec::with_capacity(steps * n);
-    for i in 0..steps {
+    let mut target = Vec::with_capacity(samples * n);
+    for i in 0..samples {
         let (_, g) = step.reference_point(i);
         let d = disturbance.at(i as f64 * dt);
-        start.extend(g.iter().zip(&d).map(|(g, d)| -(g + d)));
+        target.extend(g.iter().zip(&d).map(|(g, d)| g + d));
     }
     let eta = gains.eta.as_slice();
     let top = eta.iter().copied().fold(0.0, f64::max);
-    Ok(LinearModel {
+    let mut linear = LinearModel {
         system,
         z: Output::z(gains.sigma.as_slice()),
         eta_shape: eta.iter().map(|e| e / top).collect(),
         forgetting: scenario.learning.forgetting,
-        start,
-    })
+        filter,
+        target,
+        offset: Vec::new(),
+    };
+    linear.offset = linear.map(0, 0.0).offset(&linear.target);
+    Ok(linear)
 }
 
 /// Runs the analysis of `scenario` on `model` (its plant: the nominal model is the scenario's).
 ///
 /// # Errors
-/// A law other than law (17) or Arimoto's, a Q-filter, a loop that cannot be linearised, a
-/// measuring run that cannot start.
+/// A law other than law (17) or Arimoto's, a loop that cannot be linearised, a measuring run
+/// that cannot start.
 pub fn analyse(
     scenario: &ValidScenario,
     model: &Arc<Model>,
     options: &Options,
 ) -> Result<Lifted, LiftedStudyError> {
-    if let Some(&lead) = options.leads.iter().find(|&&l| l > 1) {
-        return Err(LiftedStudyError::Unsupported(format!(
-            "lead {lead}: the iteration map is block triangular, and ρ exact, for leads 0 and 1 \
-             only"
-        )));
-    }
     let started = std::time::Instant::now();
     let linear = linear_model(scenario, model)?;
     let linearise_seconds = started.elapsed().as_secs_f64();
@@ -342,7 +349,7 @@ pub fn analyse(
     let (lo, hi, tol) = (options.low, options.high, options.tolerance);
     let mut leads = Vec::new();
     for &lead in &options.leads {
-        let rho = |eta: f64| linear.map(lead, eta).spectral_radius().unwrap_or(f64::NAN);
+        let rho = |eta: f64| linear.map(lead, eta).spectral_radius();
         let eta_max_rho = if lead == 1 {
             linear.map(lead, 1.0).rho_limit_scale()
         } else {

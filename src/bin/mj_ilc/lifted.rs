@@ -16,8 +16,8 @@ use crate::{commit, result_set, validated, with_flags, Failure, ScenarioArgs};
 
 #[derive(Debug, Args)]
 pub struct LiftedArgs {
-    /// Leads to analyse (comma-separated samples: 0 and 1, for which the map is block
-    /// triangular and ρ exact) [default: 0,1]
+    /// Leads to analyse (comma-separated samples; ρ is exact for 0 and 1 without a Q-filter,
+    /// where the map is block triangular, and not computed otherwise) [default: 0,1]
     #[arg(long, value_name = "LEADS", value_delimiter = ',', default_values_t = [0usize, 1])]
     leads: Vec<usize>,
 
@@ -75,18 +75,18 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
             number(MIN_TOLERANCE)
         )));
     }
-    if let Some(lead) = args.leads.iter().find(|&&l| l > 1) {
-        return Err(Failure::input(format!(
-            "--leads {lead}: expected 0 or 1 (the leads for which law (17)'s map is block \
-             triangular, so that ρ is exact)"
-        )));
-    }
     let scenario = validated(
         &args.scenario,
         with_flags(&args.scenario, args.model.as_deref())?,
     )?;
     let model =
         load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    if let Some(lead) = args.leads.iter().find(|&&l| l > scenario.steps()) {
+        return Err(Failure::input(format!(
+            "--leads {lead}: expected at most the {} steps of an iteration",
+            scenario.steps()
+        )));
+    }
     let options = Options {
         leads: args.leads.clone(),
         horizon: args.horizon,
@@ -132,7 +132,10 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         .map(|l| {
             (
                 l.lead,
-                l.curve.iter().map(|p| (p.eta, p.rho, p.norm)).collect(),
+                l.curve
+                    .iter()
+                    .map(|p| (p.eta, p.rho.unwrap_or(f64::NAN), p.norm))
+                    .collect(),
                 l.measured.as_ref().map(|m| m.bounded),
             )
         })

@@ -405,8 +405,9 @@ pub fn rms_comparison(name: &str, title: String, runs: &[(String, Vec<f64>)]) ->
     }
 }
 
-/// One lead's curves for [`lifted_figure`]: the lead, (η, ρ, norm) points, and the measured
-/// η limit (the largest η the runs found bounded), if measured.
+/// One lead's curves for [`lifted_figure`]: the lead, (η, ρ, norm) points (ρ NaN where not
+/// computed: left out), and the measured η limit (the largest η the runs found bounded), if
+/// measured.
 pub type LiftedCurve = (usize, Vec<(f64, f64, f64)>, Option<f64>);
 
 /// ρ and the induced norm of law (17)'s iteration map against η (log10 η on the x axis), one
@@ -433,10 +434,15 @@ pub fn lifted_figure(name: &str, title: String, leads: &[LiftedCurve]) -> Figure
             .map(|(k, (lead, points, _))| Series {
                 label: format!("lead {lead}"),
                 color: PALETTE[k % PALETTE.len()],
-                points: points.iter().map(|p| (x(p.0), pick(p))).collect(),
+                points: points
+                    .iter()
+                    .map(|p| (x(p.0), pick(p)))
+                    .filter(|p| p.1.is_finite())
+                    .collect(),
                 markers: true,
                 width: 2,
             })
+            .filter(|s| !s.points.is_empty())
             .collect();
         series.push(Series {
             label: "1".into(),
