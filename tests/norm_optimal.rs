@@ -168,3 +168,84 @@ fn bad_weights_and_options_are_refused_by_key() {
         })
     );
 }
+
+/// The one-step rate (the spectral radius of the exact-inverse limit I − P_plant P_model⁻¹, from
+/// the diagonal blocks of the two lifted maps) of each plant whose difference the rigid-body
+/// model can carry (`nominal.model` = the plant's MJCF, compiled by MuJoCo into a chain).
+fn one_step_rate(plant: &str) -> f64 {
+    use mj_ilc::analysis::lifted::{inverse_step_rates, LinearLoop, NominalStep};
+    use mj_ilc::control::{FeedbackForm, FeedbackLaw, Gains};
+    use mj_ilc::trajectory::Trajectory;
+    let s = Scenario::default().validate().unwrap();
+    let model = load_arm_model(None, s.dt).unwrap();
+    let path = format!("{}/models/plants/{plant}.xml", env!("CARGO_MANIFEST_DIR"));
+    let as_plant = s.with(|c| c.nominal.model = Some(path.into())).unwrap();
+    let make = |plant_model: bool| {
+        let (s, as_plant, model) = (&s, &as_plant, &model);
+        move || {
+            let nominal = s.nominal_model(model).unwrap();
+            let plant = if plant_model {
+                as_plant.nominal_model(model).unwrap()
+            } else {
+                s.nominal_model(model).unwrap()
+            };
+            Ok(NominalStep::new(
+                FeedbackLaw::new(FeedbackForm::ModelBased, Gains::paper(2)),
+                nominal,
+                plant,
+                Trajectory::paper(),
+                s.dt,
+            ))
+        }
+    };
+    let steps = s.steps();
+    let on_model = LinearLoop::along_reference(&make(false), steps).unwrap();
+    let on_plant = LinearLoop::along_reference(&make(true), steps).unwrap();
+    inverse_step_rates(&on_model, &on_plant)
+        .into_iter()
+        .map(|r| r.unwrap())
+        .fold(0.0, f64::max)
+}
+
+/// Why the law diverges on `distributed` and on no other plant, before running it: a Newton step
+/// on the model inverts the model's one-step response, and the plant's differs by
+/// M_plant⁻¹ M_model, whose eigenvalues on `distributed` reach 3.8 (the model's point masses
+/// overstate the rods' inertia), so the exact-inverse limit map has ρ = max |1 − λ| ≈ 2.8; on
+/// the mass, payload, armature and combined plants every λ is within (0, 2) and ρ < 1 (measured
+/// 0.5 at most, on `mass_double`, whose λ = 1/2). And the measured run agrees: the default law's
+/// error on `distributed` grows by the predicted factor per iteration, within 25 % (measured
+/// 2.93 from k = 7 to 8 against 2.78 predicted: the limit map is far from normal, so its
+/// growth approaches ρ slowly and from either side).
+#[test]
+fn the_one_step_mismatch_predicts_where_the_newton_step_diverges() {
+    let rates: Vec<(&str, f64)> = [
+        "mass_plus20",
+        "mass_minus20",
+        "mass_double",
+        "payload",
+        "armature",
+        "combined",
+        "distributed",
+    ]
+    .iter()
+    .map(|p| (*p, one_step_rate(p)))
+    .collect();
+    for (plant, rate) in &rates {
+        if *plant == "distributed" {
+            assert!(*rate > 2.0, "{plant}: {rate}");
+        } else {
+            assert!(*rate < 1.0, "{plant}: {rate}");
+        }
+    }
+    let predicted = rates.last().unwrap().1;
+    let e = run_on(
+        &norm_optimal(8, NormOptimalSpec::default()),
+        Some("distributed"),
+    );
+    let growth = e[7] / e[6];
+    assert!(
+        (growth / predicted - 1.0).abs() <= 0.25,
+        "measured growth {growth}, predicted {predicted}; {rates:?}"
+    );
+    eprintln!("one-step rates {rates:?}; distributed growth k = 7 → 8: {growth}");
+}

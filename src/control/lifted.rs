@@ -557,6 +557,36 @@ impl IterationMap<'_> {
     }
 }
 
+/// The rate at which any learning law that inverts the model's one-step response exactly (the
+/// inverse-model law with γ = 1, the norm-optimal law as r, s → 0) diverges or converges on a
+/// plant: the spectral radius of the limit map on the errors, T = I − P_plant P_model⁻¹. Both
+/// lifted maps are block lower triangular with diagonal blocks −B_q,i (the step's response of
+/// q(t_{i+1}) to u_i, about dt²/2 M⁻¹), so T is block lower triangular with diagonal blocks
+/// I − B_q,i(plant) B_q,i(model)⁻¹, and ρ(T) is the largest eigenvalue modulus among them: one
+/// figure per step, returned in order. Above 1 at some step, the limit map diverges whatever the
+/// trajectory's content; about 1 − λ for λ the eigenvalues of M_plant⁻¹ M_model, so a model
+/// that overstates the inertia more than twofold anywhere on the path makes such a law diverge.
+/// `None` at a step where the model's block is singular.
+pub fn inverse_step_rates(model: &LinearLoop, plant: &LinearLoop) -> Vec<Option<f64>> {
+    assert_eq!(model.dof(), plant.dof(), "the same joints");
+    assert_eq!(model.steps(), plant.steps(), "the same horizon");
+    let n = model.dof();
+    (0..model.steps())
+        .map(|i| {
+            let bm = model.b[i].rows(0, n).into_owned();
+            let bp = plant.b[i].rows(0, n).into_owned();
+            let inverse = bm.try_inverse()?;
+            let t = DMatrix::identity(n, n) - bp * inverse;
+            Some(
+                t.complex_eigenvalues()
+                    .iter()
+                    .map(|c| c.norm())
+                    .fold(0.0, f64::max),
+            )
+        })
+        .collect()
+}
+
 /// The induced 2-norm of T, by Lanczos on TᵀT with full reorthogonalisation, from a fixed
 /// start: (the largest Ritz value's square root, its residual estimate, the steps taken). Each
 /// step is one forward and one adjoint sweep. Stops when the largest Ritz value changes by
