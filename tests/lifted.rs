@@ -387,3 +387,49 @@ fn lifted_command_prints_json_and_refuses_bad_input() {
         assert!(!dir.path().join("bad").exists(), "{args:?} left a folder");
     }
 }
+
+/// `mj_ilc lifted` with the norm-optimal law predicts its run instead of η limits: on
+/// `distributed` (1 s, 4 iterations, not measured) the JSON has the one-step rate above 2 (2.78
+/// on the full 4 s, largest at t = 0.18 s, within the first second) and one predicted RMS per
+/// iteration, k = 1 being MuJoCo's; the table says the Newton step diverges.
+#[test]
+fn lifted_predicts_the_norm_optimal_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/scenarios/distributed.json"
+    );
+    let base = [
+        "lifted",
+        "--config",
+        config,
+        "--law",
+        "norm_optimal",
+        "--duration",
+        "1",
+        "--iterations",
+        "4",
+        "--no-measure",
+    ];
+    let mut args = base.to_vec();
+    args.extend_from_slice(&["--json", "--out", "json"]);
+    let o = common::mj_ilc(dir.path(), &args);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
+    assert!(json["one_step_rate"].as_f64().unwrap() > 2.0, "{json}");
+    assert_eq!(json["predicted_rms"].as_array().unwrap().len(), 4, "{json}");
+    assert!(json["measured_rms"].is_null(), "{json}");
+    assert_eq!(json["plant_differs"], true);
+    let mut args = base.to_vec();
+    args.extend_from_slice(&["--out", "table"]);
+    let o = common::mj_ilc(dir.path(), &args);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let text = common::stdout(&o);
+    assert!(
+        text.contains("above 1: a Newton step diverges on this plant"),
+        "{text}"
+    );
+    for f in ["lifted.json", "lifted.png", "lifted.svg"] {
+        assert!(dir.path().join("table").join(f).is_file(), "{f}");
+    }
+}

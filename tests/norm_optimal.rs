@@ -249,3 +249,53 @@ fn the_one_step_mismatch_predicts_where_the_newton_step_diverges() {
     );
     eprintln!("one-step rates {rates:?}; distributed growth k = 7 → 8: {growth}");
 }
+
+/// `lifted`'s prediction of the law's run (the lifted maps of the model and of the plant's
+/// rigid-body chain, from MuJoCo's first iteration) against MuJoCo's run, on the two plants where
+/// the law fails: on `distributed` it diverges, predicted at every k = 3 … 8 within 1 % (measured
+/// agreement 0.01 %; k = 2 is 7 % off, the first step being the large, least linear one), and on
+/// the six-joint UR5e with a 2 kg payload (`ur5e.json` without its lead and Q-filter, which the
+/// law refuses) it diverges too although the exact-inverse limit's ρ is 0.90 < 1 — the transient
+/// of a map far from normal — predicted at k = 3 … 5 within 3 % (measured 0.5–1.2 %).
+#[test]
+fn the_lifted_prediction_of_the_run_is_the_measured_one() {
+    use mj_ilc::studies::lifted::predict_norm_optimal;
+    let check = |file: &str, iterations: usize, tolerance: f64, diverging_rate: bool| {
+        let path = format!("{}/models/scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
+        let s = Scenario::from_json_file(std::path::Path::new(&path))
+            .unwrap()
+            .with(|c| {
+                c.iterations = iterations;
+                c.learning = Learning {
+                    law: Law::NormOptimal(NormOptimalSpec::default()),
+                    ..Learning::default()
+                };
+            })
+            .unwrap();
+        let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
+        let p = predict_norm_optimal(&s, &model, true).unwrap();
+        assert!(p.plant_differs, "{file}");
+        assert_eq!(
+            p.one_step_rate > 1.0,
+            diverging_rate,
+            "{file}: {}",
+            p.one_step_rate
+        );
+        let measured = p.measured_rms.as_ref().unwrap();
+        assert_eq!(p.predicted_rms[0], measured[0], "k = 1 is the measured one");
+        assert!(
+            measured.windows(2).skip(2).all(|w| w[1] > w[0])
+                && measured[iterations - 1] > 2.0 * measured[2],
+            "{file}: the error grows from k = 3 on: {measured:?}"
+        );
+        for k in 3..=iterations {
+            let (a, b) = (p.predicted_rms[k - 1], measured[k - 1]);
+            assert!(
+                (a / b - 1.0).abs() <= tolerance,
+                "{file} k = {k}: predicted {a:e}, measured {b:e}"
+            );
+        }
+    };
+    check("distributed.json", 8, 0.01, true);
+    check("ur5e.json", 5, 0.03, false);
+}

@@ -383,3 +383,62 @@ fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
     }
     out
 }
+
+/// The norm-optimal law's predicted run on the plant beside the measured one
+/// (`mj_ilc lifted` with `learning.law = "norm_optimal"`).
+pub fn newton_text(plant: &str, p: &crate::studies::lifted::NewtonPrediction) -> String {
+    let mut out = format!(
+        "the norm-optimal law's run on {plant}, predicted: n = {} joints, N = {} steps; the \
+         lifted maps of the controller's model and of {} along the reference ({:.2} s)\n",
+        p.joints,
+        p.steps,
+        if p.plant_differs {
+            "the plant's rigid-body chain (its MJCF's masses, inertias, armature)"
+        } else {
+            "the same model (the plant is the nominal arm)"
+        },
+        p.linearise_seconds
+    );
+    let verdict = if p.one_step_rate >= 1.0 {
+        "above 1: a Newton step diverges on this plant, whatever the error's content"
+    } else {
+        "below 1: the exact-inverse limit converges in the end (its transient can still grow: \
+         the map is far from normal)"
+    };
+    let _ = writeln!(
+        out,
+        "one-step rate ρ(I − P_plant P_model⁻¹), the law's limit as r, s → 0: {:.4}, largest at \
+         t = {:.3} s; {verdict}",
+        p.one_step_rate, p.one_step_rate_time
+    );
+    let _ = writeln!(
+        out,
+        "{:>6}{:>22}{:>22}{:>12}",
+        "k", "predicted RMS e rad", "measured RMS e rad", "ratio"
+    );
+    let total = p.measured_rms.as_ref().map_or(p.predicted_rms.len(), |m| {
+        m.len().max(p.predicted_rms.len())
+    });
+    let shown: Vec<usize> = (1..=total)
+        .filter(|&k| {
+            total <= 30 || [1, 2, 3, 5, 10, 20, 50].contains(&k) || k % 100 == 0 || k == total
+        })
+        .collect();
+    for k in shown {
+        let pred = p.predicted_rms.get(k - 1).copied();
+        let meas = p.measured_rms.as_ref().and_then(|m| m.get(k - 1).copied());
+        let cell = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.5e}"));
+        let ratio = match (pred, meas) {
+            (Some(a), Some(b)) if k > 1 => format!("{:.3}", a / b),
+            _ => String::new(),
+        };
+        let _ = writeln!(out, "{k:>6}{:>22}{:>22}{ratio:>12}", cell(pred), cell(meas));
+    }
+    let _ = writeln!(
+        out,
+        "  (k = 1 is MuJoCo's first iteration, from d̂ = 0; the prediction starts from its error. \
+         A plant's joint damping and friction are not in its chain, so where they are what \
+         differs the prediction is the rigid body's)"
+    );
+    out
+}

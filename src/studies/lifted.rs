@@ -17,7 +17,7 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use crate::analysis::lifted::{
-    induced_norm, IterationMap, LiftedError, LinearLoop, NominalStep, Output,
+    induced_norm, inverse_step_rates, IterationMap, LiftedError, LinearLoop, NominalStep, Output,
 };
 use crate::control::{FeedbackForm, FeedbackLaw, ZeroPhaseLowPass};
 use crate::experiment::DIVERGING_FACTOR;
@@ -263,22 +263,33 @@ pub fn nominal_step_factory(
             )))
         }
     };
+    loop_factory(scenario, scenario, model, form)
+}
+
+/// The factory of the closed loop of law (16) in `form` with `scenario`'s gains, trajectory and
+/// nominal model driving the arm of `plant`'s nominal model (the scenario itself for the nominal
+/// loop; one whose `nominal.model` is the plant's MJCF for the plant's rigid-body chain).
+fn loop_factory(
+    scenario: &ValidScenario,
+    plant: &ValidScenario,
+    model: &Arc<Model>,
+    form: FeedbackForm,
+) -> Result<impl Fn() -> Result<NominalStep, LiftedError> + Sync, LiftedStudyError> {
     let n = scenario.nominal_model(model).map_err(RunError::from)?.dof();
     let gains = scenario.gains.resolve(n).map_err(RunError::from)?;
     let trajectory = scenario.trajectory(n).map_err(RunError::from)?;
     let dt = scenario.dt;
-    let scenario = scenario.clone();
+    let (scenario, plant) = (scenario.clone(), plant.clone());
     let model = model.clone();
     Ok(move || {
-        let build = || {
-            scenario
-                .nominal_model(&model)
+        let build = |s: &ValidScenario| {
+            s.nominal_model(&model)
                 .map_err(|e| LiftedError::Model(e.to_string()))
         };
         Ok(NominalStep::new(
             FeedbackLaw::new(form, gains.clone()),
-            build()?,
-            build()?,
+            build(&scenario)?,
+            build(&plant)?,
             trajectory.clone(),
             dt,
         ))
@@ -413,6 +424,131 @@ pub fn analyse(
         steps: linear.system.steps(),
         options: options.clone(),
         leads,
+        measured_rms,
+        linearise_seconds,
+    })
+}
+
+/// What `mj_ilc lifted` predicts for the norm-optimal law on the scenario's plant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NewtonPrediction {
+    /// Joints n.
+    pub joints: usize,
+    /// Steps N per iteration.
+    pub steps: usize,
+    /// `true` if the plant's rigid-body chain differs from the controller's model (the plant's
+    /// MJCF compiled by MuJoCo, then the Rust rigid-body model of it); `false` for the nominal arm.
+    pub plant_differs: bool,
+    /// ρ of the exact-inverse limit map I − P_plant P_model⁻¹ (the norm-optimal law as r, s → 0),
+    /// the largest over the steps ([`inverse_step_rates`]): above 1, a Newton step diverges on
+    /// this plant whatever the error's content.
+    pub one_step_rate: f64,
+    /// t at which that largest rate is found, s.
+    pub one_step_rate_time: f64,
+    /// RMS error per iteration: k = 1 measured (the MuJoCo run's first iteration, from d̂ = 0),
+    /// then the linear prediction e_{k+1} = e_k + P_plant Δ(e_k), Δ the law's minimiser on the
+    /// model's P, both linearised along the reference; it stops once beyond bounded.
+    pub predicted_rms: Vec<f64>,
+    /// The MuJoCo run's RMS error per iteration (when measured).
+    pub measured_rms: Option<Vec<f64>>,
+    /// Seconds spent linearising the two loops.
+    pub linearise_seconds: f64,
+}
+
+/// Predicts the norm-optimal law's run on `scenario`'s plant from the lifted maps of the
+/// controller's model and of the plant's rigid-body chain (its masses, inertias and armature:
+/// joint damping and friction are not in it, so on such plants the prediction is the rigid
+/// body's), starting from the first iteration MuJoCo runs; beside it, if `measure`, the run.
+///
+/// # Errors
+/// A law other than the norm-optimal one, a plant whose chain cannot be read, a loop that cannot
+/// be linearised, a run that cannot start.
+pub fn predict_norm_optimal(
+    scenario: &ValidScenario,
+    model: &Arc<Model>,
+    measure: bool,
+) -> Result<NewtonPrediction, LiftedStudyError> {
+    use crate::control::{minimise, Cost};
+    let Law::NormOptimal(spec) = &scenario.learning.law else {
+        return Err(LiftedStudyError::Unsupported(
+            "the norm-optimal prediction is for learning.law = \"norm_optimal\"".into(),
+        ));
+    };
+    let n = scenario.nominal_model(model).map_err(RunError::from)?.dof();
+    let resolve = |w: &crate::scenario::PerJoint, key: &str| w.resolve(key, n);
+    let q = resolve(&spec.q, "learning.norm_optimal.q").map_err(RunError::from)?;
+    let r = resolve(&spec.r, "learning.norm_optimal.r").map_err(RunError::from)?;
+    let s = resolve(&spec.s, "learning.norm_optimal.s").map_err(RunError::from)?;
+    let plant_differs =
+        scenario.plant.model.is_some() && scenario.plant.model != scenario.nominal.model;
+    let as_plant = if plant_differs {
+        scenario
+            .with(|c| c.nominal.model = c.plant.model.clone())
+            .map_err(RunError::from)?
+    } else {
+        scenario.clone()
+    };
+    let started = std::time::Instant::now();
+    let steps = scenario.steps();
+    let form = FeedbackForm::ModelBased;
+    let on_model =
+        LinearLoop::along_reference(&loop_factory(scenario, scenario, model, form)?, steps)?;
+    let on_plant = if plant_differs {
+        LinearLoop::along_reference(&loop_factory(scenario, &as_plant, model, form)?, steps)?
+    } else {
+        on_model.clone()
+    };
+    let linearise_seconds = started.elapsed().as_secs_f64();
+    let rates = inverse_step_rates(&on_model, &on_plant);
+    let (at, one_step_rate) = rates
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (i, r.unwrap_or(f64::INFINITY)))
+        .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+    let first = scenario
+        .with(|c| c.iterations = 1)
+        .map_err(RunError::from)?;
+    let (mut e, mut first_rms) = (Vec::new(), f64::NAN);
+    crate::study::run_outcome(&first, model, &mut |stats, trace| {
+        e = trace.e.iter().flatten().copied().collect();
+        first_rms = stats.rms_error;
+    })?;
+    let output = Output::error(n);
+    let cost = Cost {
+        q: &q,
+        r: &r,
+        s: &s,
+    };
+    let mut predicted_rms = Vec::with_capacity(scenario.iterations);
+    let mut low = f64::INFINITY;
+    for k in 0..scenario.iterations {
+        // k = 1 as the run computed it, to the last digit.
+        let now = if k == 0 { first_rms } else { rms(&e) };
+        predicted_rms.push(now);
+        low = low.min(now);
+        if !now.is_finite() || now > 1e3 * DIVERGING_FACTOR * low || k + 1 == scenario.iterations {
+            break;
+        }
+        let Some(delta) = minimise(&on_model, &output, cost, &e) else {
+            break;
+        };
+        for (x, y) in e.iter_mut().zip(on_plant.apply(&output, &delta)) {
+            *x += y;
+        }
+    }
+    let measured_rms = if measure {
+        let run = crate::study::run_outcome(scenario, model, &mut |_, _| {})?;
+        Some(run.iterations.iter().map(|s| s.rms_error).collect())
+    } else {
+        None
+    };
+    Ok(NewtonPrediction {
+        joints: n,
+        steps,
+        plant_differs,
+        one_step_rate,
+        one_step_rate_time: at as f64 * scenario.dt,
+        predicted_rms,
         measured_rms,
         linearise_seconds,
     })

@@ -2,11 +2,14 @@
 //! against η, the η limits they predict, beside the measured ones.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use clap::Args;
 
+use mj_ilc::mujoco::Model;
 use mj_ilc::plant::load_arm_model;
 use mj_ilc::report::{self, plots};
+use mj_ilc::scenario::{Law, ValidScenario};
 use mj_ilc::studies::eta_limit::MIN_TOLERANCE;
 use mj_ilc::studies::lifted::{self, LiftedStudyError, Options};
 use mj_ilc::text::number;
@@ -97,6 +100,13 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         measure: !args.no_measure,
     };
     let set = result_set(&args.out)?;
+    let plant = scenario.plant.model.as_ref().map_or_else(
+        || "the built-in two-link arm".to_string(),
+        |p| p.display().to_string(),
+    );
+    if matches!(scenario.learning.law, Law::NormOptimal(_)) {
+        return norm_optimal(args, &scenario, &model, set, &plant);
+    }
     if options.measure {
         errln!(
             "measuring: the eta-limit bisection over {}-iteration MuJoCo runs (--no-measure skips it)",
@@ -108,10 +118,6 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         LiftedStudyError::EtaLimit(e) => Failure::input(format!("{e} (--low, --high)")),
         other => Failure::output(other),
     })?;
-    let plant = scenario.plant.model.as_ref().map_or_else(
-        || "the built-in two-link arm".to_string(),
-        |p| p.display().to_string(),
-    );
     let path = report::write_study_json(set.dir(), "lifted.json", &scenario, &result)
         .map_err(Failure::output)?;
     if args.json {
@@ -146,6 +152,11 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         &curves,
     );
     plots::write_figure(set.dir(), &figure).map_err(Failure::output)?;
+    finish(args, set)
+}
+
+/// Writes what is left and commits the folder: stdout holds the JSON alone with `--json`.
+fn finish(args: &LiftedArgs, set: report::ResultSet) -> Result<(), Failure> {
     if args.json {
         // stdout holds the JSON alone.
         let target = set.target().to_path_buf();
@@ -158,4 +169,42 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
     } else {
         commit(set)
     }
+}
+
+/// `mj_ilc lifted` for the norm-optimal law: its run on the plant predicted from the lifted
+/// maps of the model and of the plant's rigid-body chain, beside the measured run.
+fn norm_optimal(
+    args: &LiftedArgs,
+    scenario: &ValidScenario,
+    model: &Arc<Model>,
+    set: report::ResultSet,
+    plant: &str,
+) -> Result<(), Failure> {
+    let result =
+        lifted::predict_norm_optimal(scenario, model, !args.no_measure).map_err(|e| match e {
+            LiftedStudyError::Unsupported(_) | LiftedStudyError::Run(_) => Failure::input(e),
+            other => Failure::output(other),
+        })?;
+    let path = report::write_study_json(set.dir(), "lifted.json", scenario, &result)
+        .map_err(Failure::output)?;
+    if args.json {
+        let text = std::fs::read_to_string(&path).map_err(Failure::output)?;
+        outp!("{text}");
+    } else {
+        outp!("{}", report::tables::newton_text(plant, &result));
+    }
+    let mut runs = vec![(
+        "predicted (linear maps)".to_string(),
+        result.predicted_rms.clone(),
+    )];
+    if let Some(m) = &result.measured_rms {
+        runs.push(("measured (MuJoCo)".to_string(), m.clone()));
+    }
+    let figure = plots::rms_comparison(
+        "lifted",
+        format!("The norm-optimal law's run, predicted and measured ({plant})"),
+        &runs,
+    );
+    plots::write_figure(set.dir(), &figure).map_err(Failure::output)?;
+    finish(args, set)
 }
