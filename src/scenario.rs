@@ -485,6 +485,8 @@ impl ValidScenario {
                     q: spec.q.resolve("learning.norm_optimal.q", n)?,
                     r: spec.r.resolve("learning.norm_optimal.r", n)?,
                     s: spec.s.resolve("learning.norm_optimal.s", n)?,
+                    s_robust: spec.s_robust.resolve("learning.norm_optimal.s_robust", n)?,
+                    mismatch_limit: spec.mismatch_limit,
                 };
                 let law = NormOptimalLaw::new(
                     FeedbackLaw::new(FeedbackForm::ModelBased, gains.clone()),
@@ -1072,12 +1074,22 @@ impl Scenario {
         for (key, w) in [
             ("learning.norm_optimal.r", &spec.r),
             ("learning.norm_optimal.s", &spec.s),
+            ("learning.norm_optimal.s_robust", &spec.s_robust),
         ] {
             w.check(
                 key,
                 |v| v.is_finite() && v >= 0.0,
                 "a finite weight >= 0 (1/(N·m)²)",
             )?;
+        }
+        if let Some(m) = spec.mismatch_limit {
+            if !(m.is_finite() && m > 1.0) {
+                return Err(InvalidValue {
+                    key: "learning.norm_optimal.mismatch_limit".into(),
+                    value: crate::text::number(m),
+                    expected: "a finite number > 1, or null (never switch to s_robust)".into(),
+                });
+            }
         }
         let l = &self.learning;
         let refuse = |key: &str, value: String, why: &str| InvalidValue {

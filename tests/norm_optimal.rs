@@ -50,43 +50,48 @@ fn falls_below_1e_10_within_five_iterations_on_the_exact_model() {
     assert!(e[4] < 1e-10, "k = 5: {:.3e}", e[4]);
 }
 
-/// Every mismatched plant but `distributed` (below), with the default weights: the error falls
-/// at every one of 6 iterations (measured: strictly, on each, and over 20), and at k = 6 it is
-/// below half of k = 2's (measured ratio 0.128 at most, on `mass_double`; 4× margin).
+/// Every mismatched plant of `models/plants/`, with the default weights and the paper's
+/// disturbance: the error falls at every one of 20 iterations (measured: strictly, on each, with
+/// and without d, in `mj_ilc robustness --law norm_optimal`), and k = 20 is below a quarter of
+/// k = 2 (measured ratio 0.082 at most, on `distributed`, whose fast learning the law slows after
+/// k = 3; 0.026 on `friction_strong`; a margin of 3 on the worst).
 #[test]
 fn falls_at_every_iteration_on_the_mismatched_plants() {
-    for plant in PLANTS
-        .iter()
-        .filter(|p| p.name != "nominal" && p.name != "distributed")
-    {
-        let e = run_on(
-            &norm_optimal(6, NormOptimalSpec::default()),
-            Some(plant.name),
-        );
-        assert!(falls_every_iteration(&e), "{}: {e:?}", plant.name);
-        assert!(e[5] < 0.5 * e[1], "{}: {e:?}", plant.name);
+    use rayon::prelude::*;
+    let runs: Vec<(&str, Vec<f64>)> = PLANTS
+        .par_iter()
+        .filter(|p| p.name != "nominal")
+        .map(|p| {
+            let e = run_on(&norm_optimal(20, NormOptimalSpec::default()), Some(p.name));
+            (p.name, e)
+        })
+        .collect();
+    for (plant, e) in runs {
+        assert!(falls_every_iteration(&e), "{plant}: {e:?}");
+        assert!(e[19] < 0.25 * e[1], "{plant}: {e:?}");
     }
 }
 
 /// `distributed` (uniform rods: the point-mass model overstates their inertia about threefold,
-/// so above law (16)'s bandwidth the model's P_k is about a third of the plant's): with the
-/// default weights the law overcorrects there, best at k = 3 (measured 4.3e-6 rad) and growing
-/// after; the step weight s = 1e-9 damps the fast part of Δ and the error falls at every
-/// iteration (measured 1.6e-6 rad at k = 5, 6.7e-7 at k = 10). Bounds: the default's k = 8 above
-/// its best; with s, falling at every one of 8 iterations.
+/// so a Newton step overshoots its fast content up to 2.8-fold): the plain law
+/// (`mismatch_limit: null`) is best at k = 3 (measured 4.3e-6 rad) and grows after. With the
+/// default limit the law measures after k = 3 that the plant's high-frequency response departs
+/// from the model's by 2.33 (> 1.5), switches to s_robust = 1e-9, and the error falls at every
+/// one of 8 iterations (measured 2.55e-6 rad at k = 5). Bounds: the plain law's k = 8 above its
+/// best; the default falling at every iteration.
 #[test]
-fn the_step_weight_keeps_the_law_converging_where_the_model_overstates_inertia() {
+fn the_law_slows_its_fast_learning_where_the_model_overstates_inertia() {
+    let plain = NormOptimalSpec {
+        mismatch_limit: None,
+        ..NormOptimalSpec::default()
+    };
+    let e = run_on(&norm_optimal(8, plain), Some("distributed"));
+    let best = e.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(e[7] > best, "{e:?}");
     let e = run_on(
         &norm_optimal(8, NormOptimalSpec::default()),
         Some("distributed"),
     );
-    let best = e.iter().copied().fold(f64::INFINITY, f64::min);
-    assert!(e[7] > best, "{e:?}");
-    let damped = NormOptimalSpec {
-        s: PerJoint::One(1e-9),
-        ..NormOptimalSpec::default()
-    };
-    let e = run_on(&norm_optimal(8, damped), Some("distributed"));
     assert!(falls_every_iteration(&e), "{e:?}");
 }
 
@@ -124,6 +129,22 @@ fn bad_weights_and_options_are_refused_by_key() {
         }),
         "learning.norm_optimal.s"
     );
+    assert_eq!(
+        bad(NormOptimalSpec {
+            s_robust: PerJoint::One(-1.0),
+            ..d()
+        }),
+        "learning.norm_optimal.s_robust"
+    );
+    for limit in [1.0, f64::NAN, f64::INFINITY] {
+        assert_eq!(
+            bad(NormOptimalSpec {
+                mismatch_limit: Some(limit),
+                ..d()
+            }),
+            "learning.norm_optimal.mismatch_limit"
+        );
+    }
     // An array of the wrong length is found once n is known.
     let three = norm_optimal(
         1,
@@ -207,7 +228,8 @@ fn one_step_rate(plant: &str) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Why the law diverges on `distributed` and on no other plant, before running it: a Newton step
+/// Why the plain law (no switch to s_robust) diverges on `distributed` and on no other plant,
+/// before running it: a Newton step
 /// on the model inverts the model's one-step response, and the plant's differs by
 /// M_plant⁻¹ M_model, whose eigenvalues on `distributed` reach 3.8 (the model's point masses
 /// overstate the rods' inertia), so the exact-inverse limit map has ρ = max |1 − λ| ≈ 2.8; on
@@ -238,10 +260,11 @@ fn the_one_step_mismatch_predicts_where_the_newton_step_diverges() {
         }
     }
     let predicted = rates.last().unwrap().1;
-    let e = run_on(
-        &norm_optimal(8, NormOptimalSpec::default()),
-        Some("distributed"),
-    );
+    let plain = NormOptimalSpec {
+        mismatch_limit: None,
+        ..NormOptimalSpec::default()
+    };
+    let e = run_on(&norm_optimal(8, plain), Some("distributed"));
     let growth = e[7] / e[6];
     assert!(
         (growth / predicted - 1.0).abs() <= 0.25,
@@ -251,23 +274,27 @@ fn the_one_step_mismatch_predicts_where_the_newton_step_diverges() {
 }
 
 /// `lifted`'s prediction of the law's run (the lifted maps of the model and of the plant's
-/// rigid-body chain, from MuJoCo's first iteration) against MuJoCo's run, on the two plants where
-/// the law fails: on `distributed` it diverges, predicted at every k = 3 … 8 within 1 % (measured
-/// agreement 0.01 %; k = 2 is 7 % off, the first step being the large, least linear one), and on
-/// the six-joint UR5e with a 2 kg payload (`ur5e.json` without its lead and Q-filter, which the
-/// law refuses) it diverges too although the exact-inverse limit's ρ is 0.90 < 1 — the transient
-/// of a map far from normal — predicted at k = 3 … 5 within 3 % (measured 0.5–1.2 %).
+/// rigid-body chain, from MuJoCo's first iteration) against MuJoCo's run:
+/// - on `distributed`, the plain law (`mismatch_limit: null`) diverges, predicted at every
+///   k = 3 … 8 within 1 % (measured agreement 0.01 %; k = 2 is 7 % off, the first step being the
+///   large, least linear one);
+/// - on `distributed` with the default limit, the prediction switches to s_robust after k = 3,
+///   as the law does, and the error falls, predicted within 1 % (measured 0.005 %);
+/// - on the six-joint UR5e with a 2 kg payload (`ur5e.json` without its lead and Q-filter,
+///   which the law refuses; plain law) it diverges too although the exact-inverse limit's ρ is
+///   0.90 < 1 — the transient of a map far from normal — predicted at k = 3 … 5 within 3 %
+///   (measured 0.5–1.2 %).
 #[test]
 fn the_lifted_prediction_of_the_run_is_the_measured_one() {
-    use mj_ilc::studies::lifted::predict_norm_optimal;
-    let check = |file: &str, iterations: usize, tolerance: f64, diverging_rate: bool| {
+    use mj_ilc::studies::lifted::{predict_norm_optimal, NewtonPrediction};
+    let predict = |file: &str, iterations: usize, spec: NormOptimalSpec| -> NewtonPrediction {
         let path = format!("{}/models/scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
         let s = Scenario::from_json_file(std::path::Path::new(&path))
             .unwrap()
             .with(|c| {
                 c.iterations = iterations;
                 c.learning = Learning {
-                    law: Law::NormOptimal(NormOptimalSpec::default()),
+                    law: Law::NormOptimal(spec.clone()),
                     ..Learning::default()
                 };
             })
@@ -275,27 +302,40 @@ fn the_lifted_prediction_of_the_run_is_the_measured_one() {
         let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
         let p = predict_norm_optimal(&s, &model, true).unwrap();
         assert!(p.plant_differs, "{file}");
-        assert_eq!(
-            p.one_step_rate > 1.0,
-            diverging_rate,
-            "{file}: {}",
-            p.one_step_rate
-        );
         let measured = p.measured_rms.as_ref().unwrap();
         assert_eq!(p.predicted_rms[0], measured[0], "k = 1 is the measured one");
-        assert!(
-            measured.windows(2).skip(2).all(|w| w[1] > w[0])
-                && measured[iterations - 1] > 2.0 * measured[2],
-            "{file}: the error grows from k = 3 on: {measured:?}"
-        );
-        for k in 3..=iterations {
+        p
+    };
+    let agrees = |p: &NewtonPrediction, tolerance: f64| {
+        let measured = p.measured_rms.as_ref().unwrap();
+        for k in 3..=measured.len() {
             let (a, b) = (p.predicted_rms[k - 1], measured[k - 1]);
             assert!(
                 (a / b - 1.0).abs() <= tolerance,
-                "{file} k = {k}: predicted {a:e}, measured {b:e}"
+                "k = {k}: predicted {a:e}, measured {b:e}"
             );
         }
     };
-    check("distributed.json", 8, 0.01, true);
-    check("ur5e.json", 5, 0.03, false);
+    let grows = |p: &NewtonPrediction| {
+        let m = p.measured_rms.as_ref().unwrap();
+        m.windows(2).skip(2).all(|w| w[1] > w[0]) && m[m.len() - 1] > 2.0 * m[2]
+    };
+    let plain = NormOptimalSpec {
+        mismatch_limit: None,
+        ..NormOptimalSpec::default()
+    };
+    let p = predict("distributed.json", 8, plain.clone());
+    assert!(p.one_step_rate > 1.0 && grows(&p), "{p:?}");
+    assert_eq!(p.switched_after, None);
+    agrees(&p, 0.01);
+    let p = predict("distributed.json", 8, NormOptimalSpec::default());
+    assert_eq!(p.switched_after, Some(3), "{p:?}");
+    assert!(
+        falls_every_iteration(p.measured_rms.as_ref().unwrap()),
+        "{p:?}"
+    );
+    agrees(&p, 0.01);
+    let p = predict("ur5e.json", 5, plain);
+    assert!(p.one_step_rate < 1.0 && grows(&p), "{p:?}");
+    agrees(&p, 0.03);
 }

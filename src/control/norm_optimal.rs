@@ -12,6 +12,15 @@
 //! condition number, (q σ_max² + r)/r with σ the singular values of P_k, is 1e6 and more for
 //! the small r that fast learning needs, and 2000 steps left a relative residual of 1e-3.)
 //! d̂(t_N) is never applied (its step lies beyond the iteration): its Δ is 0.
+//!
+//! The law checks its model against the plant at high frequency: it keeps the change of the
+//! error its model predicted for the last step, P_k Δ_k, and after the next iteration measures
+//! how far the real change departs from it, ‖D²(e_{k+1} − e_k − P_k Δ_k)‖ / ‖D² P_k Δ_k‖
+//! ([`high_frequency_mismatch`]; D² the second difference over the samples). That estimates
+//! |U − 1| for U the plant's high-frequency response over the model's; a Newton step there
+//! multiplies the error by 1 − U, so above 1 it stops converging. The first time the mismatch
+//! exceeds `mismatch_limit`, s is raised to `s_robust` for the rest of the run, and
+//! [`LearningLaw::trouble`] says so.
 
 use std::sync::Mutex;
 
@@ -34,6 +43,11 @@ pub struct NormOptimalWeights {
     /// consecutive samples, 1/(N·m)²: a penalty that grows with frequency, (2 sin(ω dt/2))² s,
     /// so the law learns slowly only where the model is least trusted.
     pub s: Vec<f64>,
+    /// s_j is raised to at least s_robust_j once the measured high-frequency mismatch exceeds
+    /// `mismatch_limit` ([`NormOptimalLaw`]), 1/(N·m)².
+    pub s_robust: Vec<f64>,
+    /// The mismatch above which the law switches to `s_robust`; `None` never switches.
+    pub mismatch_limit: Option<f64>,
 }
 
 /// What the last solve did.
@@ -45,6 +59,15 @@ pub struct SolveReport {
     pub solve_seconds: f64,
 }
 
+/// One update's solve: Δ over inputs 0 … N−1, the error it was computed from and the change
+/// P Δ the model predicts (samples 0 … N), all sample-major.
+struct Solved {
+    delta: Vec<f64>,
+    error: Vec<f64>,
+    change: Vec<f64>,
+    report: SolveReport,
+}
+
 /// Why the last update learned nothing.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -54,8 +77,9 @@ pub enum NormOptimalError {
     Lifted(#[from] LiftedError),
     /// Some R + BᵀSB of the solve is not positive definite (possible only with r = s = 0).
     #[error(
-        "the norm-optimal solve is singular (learning.norm_optimal.r = 0 on a joint whose \
-             input does not reach its error within a step)"
+        "the norm-optimal solve is singular: some R + BᵀSB is not positive definite \
+             (learning.norm_optimal.r = 0 on a joint whose input does not reach its error \
+             within a step, or a loop linearised about a state far from the reference)"
     )]
     Singular,
 }
@@ -77,6 +101,15 @@ pub struct NormOptimalLaw {
     updates: usize,
     failed: usize,
     first_failure: Option<(usize, String)>,
+    /// The last record's error and the change P Δ the model predicted for it (samples 0 … N).
+    last_step: Option<(Vec<f64>, Vec<f64>)>,
+    /// The step weight in force, per joint (the scenario's s, raised once the plant's measured
+    /// high-frequency response departs from the model's more than the inverse can take).
+    s_now: Vec<f64>,
+    /// The largest measured high-frequency mismatch so far.
+    mismatch: Option<f64>,
+    /// When the law switched to s_robust: the updates made before, and the mismatch then.
+    switched: Option<(usize, f64)>,
 }
 
 impl NormOptimalLaw {
@@ -102,7 +135,6 @@ impl NormOptimalLaw {
             model: Mutex::new(model.try_clone_box()?),
             trajectory,
             dt,
-            weights,
             delta: DMatrix::zeros(n, samples),
             last: Ok(SolveReport {
                 linearise_seconds: 0.0,
@@ -111,12 +143,29 @@ impl NormOptimalLaw {
             updates: 0,
             failed: 0,
             first_failure: None,
+            last_step: None,
+            s_now: weights.s.clone(),
+            mismatch: None,
+            switched: None,
+            weights,
         })
     }
 
     /// What the last update's solve did, or why it learned nothing.
     pub fn last_solve(&self) -> &Result<SolveReport, NormOptimalError> {
         &self.last
+    }
+
+    /// The largest high-frequency mismatch measured so far (see `mismatch_limit`), if any
+    /// update has followed another.
+    pub fn mismatch(&self) -> Option<f64> {
+        self.mismatch
+    }
+
+    /// The iteration k after whose record the law switched to `s_robust` (its update for
+    /// k + 1 on used it), if it has.
+    pub fn switched_after(&self) -> Option<usize> {
+        self.switched.map(|(updates, _)| updates + 1)
     }
 
     /// A step of the nominal loop, with its own copies of the model.
@@ -144,7 +193,7 @@ impl NormOptimalLaw {
         &self,
         record: &Record,
         dhat: &DMatrix<f64>,
-    ) -> Result<(Vec<f64>, SolveReport), NormOptimalError> {
+    ) -> Result<Solved, NormOptimalError> {
         let started = std::time::Instant::now();
         let make = || self.make_step();
         let system = LinearLoop::along_states(&make, &record.q, &record.qd, dhat)?;
@@ -159,28 +208,54 @@ impl NormOptimalLaw {
         let cost = Cost {
             q: &self.weights.q,
             r: &self.weights.r,
-            s: &self.weights.s,
+            s: &self.s_now,
         };
         let delta = minimise(&system, &output, cost, &e).ok_or(NormOptimalError::Singular)?;
-        Ok((
+        let change = system.apply(&output, &delta);
+        Ok(Solved {
             delta,
-            SolveReport {
+            error: e,
+            change,
+            report: SolveReport {
                 linearise_seconds,
                 solve_seconds: started.elapsed().as_secs_f64(),
             },
-        ))
+        })
     }
 }
 
 impl LearningLaw for NormOptimalLaw {
     fn prepare(&mut self, record: &Record, dhat: &DMatrix<f64>, _: &mut dyn NominalModel) {
         self.delta.fill(0.0);
-        self.last = self.solve(record, dhat).map(|(delta, report)| {
-            let n = self.delta.nrows();
-            for (k, d) in delta.iter().enumerate() {
+        let n = self.delta.nrows();
+        if let Some((before, change)) = self.last_step.take() {
+            let now: Vec<f64> = (0..record.e.ncols())
+                .flat_map(|i| record.e.column(i).iter().copied().collect::<Vec<f64>>())
+                .collect();
+            let miss: Vec<f64> = (0..now.len())
+                .map(|k| now[k] - before[k] - change[k])
+                .collect();
+            let ratio = high_frequency_mismatch(&miss, &change, &self.weights.q);
+            if ratio.is_finite() {
+                self.mismatch = Some(self.mismatch.map_or(ratio, |m: f64| m.max(ratio)));
+                let over = self
+                    .weights
+                    .mismatch_limit
+                    .is_some_and(|limit| ratio > limit);
+                if over && self.switched.is_none() {
+                    self.switched = Some((self.updates, ratio));
+                    for (s, robust) in self.s_now.iter_mut().zip(&self.weights.s_robust) {
+                        *s = s.max(*robust);
+                    }
+                }
+            }
+        }
+        self.last = self.solve(record, dhat).map(|solved| {
+            for (k, d) in solved.delta.iter().enumerate() {
                 self.delta[(k % n, k / n)] = *d;
             }
-            report
+            self.last_step = Some((solved.error, solved.change));
+            solved.report
         });
         self.updates += 1;
         if let Err(e) = &self.last {
@@ -192,13 +267,29 @@ impl LearningLaw for NormOptimalLaw {
     }
 
     fn trouble(&self) -> Option<String> {
-        self.first_failure.as_ref().map(|(k, why)| {
+        let failed = self.first_failure.as_ref().map(|(k, why)| {
             format!(
                 "the norm-optimal update failed after {} of {} iterations (first after k = {k}: \
                  {why}); d̂ was left unchanged then",
                 self.failed, self.updates
             )
-        })
+        });
+        let switched =
+            self.switched.map(|(k, ratio)| {
+                format!(
+                "after k = {}, the plant's high-frequency response departed from the model's by \
+                 {ratio:.3} (more than learning.norm_optimal.mismatch_limit = {}): a Newton step \
+                 would diverge there, so the norm-optimal law weighs the step of its change by \
+                 s_robust = {} from then on, and learns high frequencies slowly",
+                k + 1,
+                self.weights.mismatch_limit.map_or("null".into(), crate::text::number),
+                crate::text::number(self.weights.s_robust.iter().copied().fold(0.0, f64::max))
+            )
+            });
+        match (failed, switched) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        }
     }
 
     fn correction(
@@ -210,6 +301,29 @@ impl LearningLaw for NormOptimalLaw {
     ) {
         out.copy_from(&self.delta.column(s));
     }
+}
+
+/// The high-frequency mismatch the law measures after a step Δ: ‖D² miss‖ / ‖D² change‖, with
+/// `change` = P Δ the model's predicted change of the error and `miss` what the measured change
+/// departs from it, both sample-major over the samples 0 … N (n = `q.len()` joints); NaN if
+/// the change has no high-frequency content.
+pub fn high_frequency_mismatch(miss: &[f64], change: &[f64], q: &[f64]) -> f64 {
+    curvature(miss, q) / curvature(change, q)
+}
+
+/// ‖D² x‖ weighted by q, D² the second difference over the samples of each joint (sample-major,
+/// n = `q.len()` joints): a norm of x's high-frequency content, (2 sin(ω dt/2))² at ω.
+fn curvature(x: &[f64], q: &[f64]) -> f64 {
+    let n = q.len();
+    let samples = x.len() / n;
+    let mut sum = 0.0;
+    for i in 1..samples.saturating_sub(1) {
+        for j in 0..n {
+            let d = x[(i + 1) * n + j] - 2.0 * x[i * n + j] + x[(i - 1) * n + j];
+            sum += q[j] * d * d;
+        }
+    }
+    sum.sqrt()
 }
 
 /// The weights of the cost [`minimise`] minimises, per joint (n each).
@@ -331,6 +445,8 @@ mod tests {
             q: vec![1.0; 2],
             r: vec![1e-16; 2],
             s: vec![0.0; 2],
+            s_robust: vec![1e-9; 2],
+            mismatch_limit: Some(1.5),
         };
         let mut law = NormOptimalLaw::new(
             FeedbackLaw::new(FeedbackForm::ModelBased, Gains::paper(2)),

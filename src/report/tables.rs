@@ -411,6 +411,14 @@ pub fn newton_text(plant: &str, p: &crate::studies::lifted::NewtonPrediction) ->
          t = {:.3} s; {verdict}",
         p.one_step_rate, p.one_step_rate_time
     );
+    if let Some(k) = p.switched_after {
+        let _ = writeln!(
+            out,
+            "predicted: after k = {k} the plant's high-frequency response departs from the \
+             model's by more than learning.norm_optimal.mismatch_limit, and the law switches to \
+             s_robust"
+        );
+    }
     let _ = writeln!(
         out,
         "{:>6}{:>22}{:>22}{:>12}",

@@ -105,6 +105,17 @@ pub struct NormOptimalSpec {
     /// nothing at the slow content d̂ must learn, much where the nominal model is least right
     /// (above law (16)'s closed-loop bandwidth, about 20 Hz for the paper's gains).
     pub s: PerJoint,
+    /// The step weight the law switches to (each joint's s raised to at least it) once the
+    /// plant's measured high-frequency response departs from the model's by more than
+    /// `mismatch_limit`, 1/(N·m)²; finite, ≥ 0.
+    pub s_robust: PerJoint,
+    /// The high-frequency mismatch at which the law switches to `s_robust`: after each
+    /// iteration, ‖D²(e_{k+1} − e_k − P Δ_k)‖ / ‖D² P Δ_k‖ (D² the second difference over the
+    /// samples: the measured error change's departure from the model's prediction, at high
+    /// frequency, relative to the prediction). A Newton step diverges where the plant's response
+    /// exceeds the model's more than twofold, a departure above 1; `null` never switches.
+    /// Finite, > 1.
+    pub mismatch_limit: Option<f64>,
 }
 
 impl Default for NormOptimalSpec {
@@ -113,6 +124,8 @@ impl Default for NormOptimalSpec {
             q: PerJoint::One(NormOptimalSpec::DEFAULT_Q),
             r: PerJoint::One(NormOptimalSpec::DEFAULT_R),
             s: PerJoint::One(NormOptimalSpec::DEFAULT_S),
+            s_robust: PerJoint::One(NormOptimalSpec::DEFAULT_S_ROBUST),
+            mismatch_limit: Some(NormOptimalSpec::DEFAULT_MISMATCH_LIMIT),
         }
     }
 }
@@ -131,8 +144,20 @@ impl NormOptimalSpec {
     /// falls at every iteration on all of them, but the exact arm's error at k = 5 is 1.4e-7
     /// rad instead of 2.6e-11. Under `models/scenarios/noisy.json`'s noise, s = 0 stays bounded
     /// (1.1e-5 rad over 1000 iterations) but its torque peaks reach 1000 N·m, seven times the
-    /// noiseless ones; s = 1e-9 keeps them at 144 N·m (5.2e-6 rad at k = 1000).
+    /// noiseless ones; s = 1e-9 keeps them at 144 N·m (5.2e-6 rad at k = 1000). The default
+    /// `mismatch_limit` keeps s = 0 where the model is good and raises it to `s_robust` where it
+    /// is not: on `distributed` after k = 3.
     pub const DEFAULT_S: f64 = 0.0;
+    /// The default s_robust, 1/(N·m)²: the s with which the error falls at every iteration on
+    /// every plant of `models/plants/` (see [`Self::DEFAULT_S`]).
+    pub const DEFAULT_S_ROBUST: f64 = 1e-9;
+    /// The default mismatch limit: above the 1 at which a Newton step stops converging, with
+    /// room for the plants whose joints barely respond (Coulomb friction while they stick: a
+    /// departure of 1, the plant not moving at all where the model moves, measured 0.9–1.12),
+    /// which converge, slowly. Measured departures on the rigid-body plants of
+    /// `models/plants/`: 0.27 (mass −20 %) to 0.71 (mass × 2), 2.3–3.4 on `distributed`, whose
+    /// inertia the model overstates threefold; 0.0003–0.0013 on the exact arm.
+    pub const DEFAULT_MISMATCH_LIMIT: f64 = 1.5;
 }
 
 impl Law {

@@ -447,8 +447,13 @@ pub struct NewtonPrediction {
     pub one_step_rate_time: f64,
     /// RMS error per iteration: k = 1 measured (the MuJoCo run's first iteration, from d̂ = 0),
     /// then the linear prediction e_{k+1} = e_k + P_plant Δ(e_k), Δ the law's minimiser on the
-    /// model's P, both linearised along the reference; it stops once beyond bounded.
+    /// model's P, both linearised along the reference, with the law's switch to s_robust where
+    /// the predicted mismatch calls for it; it stops once beyond bounded.
     pub predicted_rms: Vec<f64>,
+    /// The iteration k after whose (predicted) record the law switches to `s_robust`, the
+    /// predicted plant's high-frequency response departing from the model's by more than
+    /// `mismatch_limit`; `None` if it does not within the run.
+    pub switched_after: Option<usize>,
     /// The MuJoCo run's RMS error per iteration (when measured).
     pub measured_rms: Option<Vec<f64>>,
     /// Seconds spent linearising the two loops.
@@ -468,7 +473,7 @@ pub fn predict_norm_optimal(
     model: &Arc<Model>,
     measure: bool,
 ) -> Result<NewtonPrediction, LiftedStudyError> {
-    use crate::control::{minimise, Cost};
+    use crate::control::{high_frequency_mismatch, minimise, Cost};
     let Law::NormOptimal(spec) = &scenario.learning.law else {
         return Err(LiftedStudyError::Unsupported(
             "the norm-optimal prediction is for learning.law = \"norm_optimal\"".into(),
@@ -478,7 +483,9 @@ pub fn predict_norm_optimal(
     let resolve = |w: &crate::scenario::PerJoint, key: &str| w.resolve(key, n);
     let q = resolve(&spec.q, "learning.norm_optimal.q").map_err(RunError::from)?;
     let r = resolve(&spec.r, "learning.norm_optimal.r").map_err(RunError::from)?;
-    let s = resolve(&spec.s, "learning.norm_optimal.s").map_err(RunError::from)?;
+    let mut s = resolve(&spec.s, "learning.norm_optimal.s").map_err(RunError::from)?;
+    let s_robust =
+        resolve(&spec.s_robust, "learning.norm_optimal.s_robust").map_err(RunError::from)?;
     let plant_differs =
         scenario.plant.model.is_some() && scenario.plant.model != scenario.nominal.model;
     let as_plant = if plant_differs {
@@ -514,11 +521,7 @@ pub fn predict_norm_optimal(
         first_rms = stats.rms_error;
     })?;
     let output = Output::error(n);
-    let cost = Cost {
-        q: &q,
-        r: &r,
-        s: &s,
-    };
+    let mut switched_after = None;
     let mut predicted_rms = Vec::with_capacity(scenario.iterations);
     let mut low = f64::INFINITY;
     for k in 0..scenario.iterations {
@@ -529,11 +532,28 @@ pub fn predict_norm_optimal(
         if !now.is_finite() || now > 1e3 * DIVERGING_FACTOR * low || k + 1 == scenario.iterations {
             break;
         }
+        let cost = Cost {
+            q: &q,
+            r: &r,
+            s: &s,
+        };
         let Some(delta) = minimise(&on_model, &output, cost, &e) else {
             break;
         };
-        for (x, y) in e.iter_mut().zip(on_plant.apply(&output, &delta)) {
+        let change = on_plant.apply(&output, &delta);
+        for (x, y) in e.iter_mut().zip(&change) {
             *x += y;
+        }
+        // The law's switch to s_robust, as the law measures it: the plant's change against the
+        // model's prediction of it.
+        let expected = on_model.apply(&output, &delta);
+        let miss: Vec<f64> = change.iter().zip(&expected).map(|(a, b)| a - b).collect();
+        let ratio = high_frequency_mismatch(&miss, &expected, &q);
+        if switched_after.is_none() && spec.mismatch_limit.is_some_and(|l| ratio > l) {
+            switched_after = Some(k + 2);
+            for (s, robust) in s.iter_mut().zip(&s_robust) {
+                *s = s.max(*robust);
+            }
         }
     }
     let measured_rms = if measure {
@@ -549,6 +569,7 @@ pub fn predict_norm_optimal(
         one_step_rate,
         one_step_rate_time: at as f64 * scenario.dt,
         predicted_rms,
+        switched_after,
         measured_rms,
         linearise_seconds,
     })
