@@ -118,19 +118,12 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         LiftedStudyError::EtaLimit(e) => Failure::input(format!("{e} (--low, --high)")),
         other => Failure::output(other),
     })?;
-    let path = report::write_study_json(set.dir(), "lifted.json", &scenario, &result)
-        .map_err(Failure::output)?;
-    if args.json {
-        let text = std::fs::read_to_string(&path).map_err(Failure::output)?;
-        outp!("{text}");
-    } else {
-        outp!("{}", report::tables::lifted_text(&plant, &result));
-        if scenario.nominal.model.is_some() && scenario.nominal.model != scenario.plant.model {
-            outln!(
-                "note: the plant differs from the controller's nominal model, and the analysis \
-                 is the nominal arm's; the measured runs are the plant's"
-            );
-        }
+    let mut text = report::tables::lifted_text(&plant, &result);
+    if scenario.nominal.model.is_some() && scenario.nominal.model != scenario.plant.model {
+        text.push_str(
+            "note: the plant differs from the controller's nominal model, and the analysis is \
+             the nominal arm's; the measured runs are the plant's\n",
+        );
     }
     let curves: Vec<plots::LiftedCurve> = result
         .leads
@@ -151,12 +144,28 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         format!("Law (17)'s iteration map against η ({plant})"),
         &curves,
     );
-    plots::write_figure(set.dir(), &figure).map_err(Failure::output)?;
-    finish(args, set)
+    publish(args, set, &scenario, &result, &text, &figure)
 }
 
-/// Writes what is left and commits the folder: stdout holds the JSON alone with `--json`.
-fn finish(args: &LiftedArgs, set: report::ResultSet) -> Result<(), Failure> {
+/// Writes lifted.json and the figure, prints the table (or, with `--json`, the JSON alone on
+/// stdout) and commits the folder.
+fn publish<T: serde::Serialize>(
+    args: &LiftedArgs,
+    set: report::ResultSet,
+    scenario: &ValidScenario,
+    result: &T,
+    text: &str,
+    figure: &plots::Figure,
+) -> Result<(), Failure> {
+    let path = report::write_study_json(set.dir(), "lifted.json", scenario, result)
+        .map_err(Failure::output)?;
+    if args.json {
+        let json = std::fs::read_to_string(&path).map_err(Failure::output)?;
+        outp!("{json}");
+    } else {
+        outp!("{text}");
+    }
+    plots::write_figure(set.dir(), figure).map_err(Failure::output)?;
     if args.json {
         // stdout holds the JSON alone.
         let target = set.target().to_path_buf();
@@ -185,14 +194,6 @@ fn norm_optimal(
             LiftedStudyError::Unsupported(_) | LiftedStudyError::Run(_) => Failure::input(e),
             other => Failure::output(other),
         })?;
-    let path = report::write_study_json(set.dir(), "lifted.json", scenario, &result)
-        .map_err(Failure::output)?;
-    if args.json {
-        let text = std::fs::read_to_string(&path).map_err(Failure::output)?;
-        outp!("{text}");
-    } else {
-        outp!("{}", report::tables::newton_text(plant, &result));
-    }
     let mut runs = vec![(
         "predicted (linear maps)".to_string(),
         result.predicted_rms.clone(),
@@ -205,6 +206,6 @@ fn norm_optimal(
         format!("The norm-optimal law's run, predicted and measured ({plant})"),
         &runs,
     );
-    plots::write_figure(set.dir(), &figure).map_err(Failure::output)?;
-    finish(args, set)
+    let text = report::tables::newton_text(plant, &result);
+    publish(args, set, scenario, &result, &text, &figure)
 }
