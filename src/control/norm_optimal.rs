@@ -59,12 +59,9 @@ pub struct SolveReport {
     pub solve_seconds: f64,
 }
 
-/// One update's solve: Δ over inputs 0 … N−1, the error it was computed from and the change
-/// P Δ the model predicts (samples 0 … N), all sample-major.
+/// One update's solve: Δ over inputs 0 … N−1, sample-major, and its report.
 struct Solved {
     delta: Vec<f64>,
-    error: Vec<f64>,
-    change: Vec<f64>,
     report: SolveReport,
 }
 
@@ -101,8 +98,9 @@ pub struct NormOptimalLaw {
     updates: usize,
     failed: usize,
     first_failure: Option<(usize, String)>,
-    /// The last record's error and the change P Δ the model predicted for it (samples 0 … N).
-    last_step: Option<(Vec<f64>, Vec<f64>)>,
+    /// The last record's error (samples 0 … N) and the d̂ it ran with (inputs 0 … N−1),
+    /// sample-major.
+    last_run: Option<(Vec<f64>, Vec<f64>)>,
     /// The step weight in force, per joint (the scenario's s, raised once the plant's measured
     /// high-frequency response departs from the model's more than the inverse can take).
     s_now: Vec<f64>,
@@ -143,7 +141,7 @@ impl NormOptimalLaw {
             updates: 0,
             failed: 0,
             first_failure: None,
-            last_step: None,
+            last_run: None,
             s_now: weights.s.clone(),
             mismatch: None,
             switched: None,
@@ -188,12 +186,9 @@ impl NormOptimalLaw {
         ))
     }
 
-    /// Δ over inputs 0 … N−1 (sample-major) for the record and the d̂ it ran with.
-    fn solve(
-        &self,
-        record: &Record,
-        dhat: &DMatrix<f64>,
-    ) -> Result<Solved, NormOptimalError> {
+    /// Δ over inputs 0 … N−1 (sample-major) for the record and the d̂ it ran with; first, the
+    /// check of the model against the plant on the last change of d̂ (which may have switched s).
+    fn solve(&mut self, record: &Record, dhat: &DMatrix<f64>) -> Result<Solved, NormOptimalError> {
         let started = std::time::Instant::now();
         let make = || self.make_step();
         let system = LinearLoop::along_states(&make, &record.q, &record.qd, dhat)?;
@@ -201,9 +196,21 @@ impl NormOptimalLaw {
         let started = std::time::Instant::now();
         let (n, steps) = (system.dof(), system.steps());
         let output = Output::error(n);
-        let mut e = Vec::with_capacity((steps + 1) * n);
-        for i in 0..=steps {
-            e.extend(record.e.column(i).iter());
+        let e: Vec<f64> = (0..=steps)
+            .flat_map(|i| record.e.column(i).iter().copied().collect::<Vec<f64>>())
+            .collect();
+        let u: Vec<f64> = (0..steps)
+            .flat_map(|i| dhat.column(i).iter().copied().collect::<Vec<f64>>())
+            .collect();
+        if let Some((e_before, u_before)) = self.last_run.replace((e.clone(), u.clone())) {
+            // The change of d̂ as applied (after any clipping or freezing), its predicted effect,
+            // and how far the measured change of the error departs from it.
+            let applied: Vec<f64> = u.iter().zip(&u_before).map(|(a, b)| a - b).collect();
+            let change = system.apply(&output, &applied);
+            let miss: Vec<f64> = (0..e.len())
+                .map(|k| e[k] - e_before[k] - change[k])
+                .collect();
+            self.check(high_frequency_mismatch(&miss, &change, &self.weights.q));
         }
         let cost = Cost {
             q: &self.weights.q,
@@ -211,16 +218,31 @@ impl NormOptimalLaw {
             s: &self.s_now,
         };
         let delta = minimise(&system, &output, cost, &e).ok_or(NormOptimalError::Singular)?;
-        let change = system.apply(&output, &delta);
         Ok(Solved {
             delta,
-            error: e,
-            change,
             report: SolveReport {
                 linearise_seconds,
                 solve_seconds: started.elapsed().as_secs_f64(),
             },
         })
+    }
+
+    /// Records a measured mismatch, and switches to s_robust the first time it is over the limit.
+    fn check(&mut self, ratio: f64) {
+        if !ratio.is_finite() {
+            return;
+        }
+        self.mismatch = Some(self.mismatch.map_or(ratio, |m| m.max(ratio)));
+        let over = self
+            .weights
+            .mismatch_limit
+            .is_some_and(|limit| ratio > limit);
+        if over && self.switched.is_none() {
+            self.switched = Some((self.updates, ratio));
+            for (s, robust) in self.s_now.iter_mut().zip(&self.weights.s_robust) {
+                *s = s.max(*robust);
+            }
+        }
     }
 }
 
@@ -228,33 +250,10 @@ impl LearningLaw for NormOptimalLaw {
     fn prepare(&mut self, record: &Record, dhat: &DMatrix<f64>, _: &mut dyn NominalModel) {
         self.delta.fill(0.0);
         let n = self.delta.nrows();
-        if let Some((before, change)) = self.last_step.take() {
-            let now: Vec<f64> = (0..record.e.ncols())
-                .flat_map(|i| record.e.column(i).iter().copied().collect::<Vec<f64>>())
-                .collect();
-            let miss: Vec<f64> = (0..now.len())
-                .map(|k| now[k] - before[k] - change[k])
-                .collect();
-            let ratio = high_frequency_mismatch(&miss, &change, &self.weights.q);
-            if ratio.is_finite() {
-                self.mismatch = Some(self.mismatch.map_or(ratio, |m: f64| m.max(ratio)));
-                let over = self
-                    .weights
-                    .mismatch_limit
-                    .is_some_and(|limit| ratio > limit);
-                if over && self.switched.is_none() {
-                    self.switched = Some((self.updates, ratio));
-                    for (s, robust) in self.s_now.iter_mut().zip(&self.weights.s_robust) {
-                        *s = s.max(*robust);
-                    }
-                }
-            }
-        }
         self.last = self.solve(record, dhat).map(|solved| {
             for (k, d) in solved.delta.iter().enumerate() {
                 self.delta[(k % n, k / n)] = *d;
             }
-            self.last_step = Some((solved.error, solved.change));
             solved.report
         });
         self.updates += 1;

@@ -153,10 +153,11 @@ impl NormOptimalSpec {
     pub const DEFAULT_S_ROBUST: f64 = 1e-9;
     /// The default mismatch limit: above the 1 at which a Newton step stops converging, with
     /// room for the plants whose joints barely respond (Coulomb friction while they stick: a
-    /// departure of 1, the plant not moving at all where the model moves, measured 0.9–1.12),
-    /// which converge, slowly. Measured departures on the rigid-body plants of
-    /// `models/plants/`: 0.27 (mass −20 %) to 0.71 (mass × 2), 2.3–3.4 on `distributed`, whose
-    /// inertia the model overstates threefold; 0.0003–0.0013 on the exact arm.
+    /// departure of 1, the plant not moving at all where the model moves; measured at most
+    /// 1.05–1.12 over 20 iterations), which converge, slowly. Largest measured departures on the
+    /// rigid-body plants of `models/plants/`: 0.28 (mass −20 %) to 0.73 (mass × 2); 2.33 after
+    /// k = 3 on `distributed`, whose inertia the model overstates threefold; 0.016 on the exact
+    /// arm.
     pub const DEFAULT_MISMATCH_LIMIT: f64 = 1.5;
 }
 
