@@ -283,7 +283,8 @@ fn the_one_step_mismatch_predicts_where_the_newton_step_diverges() {
 /// - on the six-joint UR5e with a 2 kg payload (`ur5e.json` without its lead and Q-filter,
 ///   which the law refuses; plain law) it diverges too although the exact-inverse limit's ρ is
 ///   0.90 < 1 — the transient of a map far from normal — predicted at k = 3 … 5 within 3 %
-///   (measured 0.5–1.2 %).
+///   (measured 0.5–1.2 %);
+/// - on the built-in arm under `wrong_nominal.json`'s model, within 1 %.
 #[test]
 fn the_lifted_prediction_of_the_run_is_the_measured_one() {
     use mj_ilc::studies::lifted::{predict_norm_optimal, NewtonPrediction};
@@ -338,4 +339,9 @@ fn the_lifted_prediction_of_the_run_is_the_measured_one() {
     let p = predict("ur5e.json", 5, plain);
     assert!(p.one_step_rate < 1.0 && grows(&p), "{p:?}");
     agrees(&p, 0.03);
+    // The built-in arm under a closed-form model with other masses (and an initial offset, so
+    // the error has a floor, 1.58e-4 rad): the plant side is the arm's own chain, not the
+    // scenario's model (measured agreement 0.2 % at k = 3, 0.001 % from k = 5).
+    let p = predict("wrong_nominal.json", 8, NormOptimalSpec::default());
+    agrees(&p, 0.01);
 }

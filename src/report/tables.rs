@@ -445,8 +445,10 @@ pub fn newton_text(plant: &str, p: &crate::studies::lifted::NewtonPrediction) ->
     let _ = writeln!(
         out,
         "  (k = 1 is MuJoCo's first iteration, from d̂ = 0; the prediction starts from its error. \
-         A plant's joint damping and friction are not in its chain, so where they are what \
-         differs the prediction is the rigid body's)"
+         It is the linear maps': what the loop's nonlinearity leaves after the large first step \
+         is not in it (on the exact arm, most of the error at k = 2 to 4). A plant's joint \
+         damping and friction are not in its chain, so where they are what differs the \
+         prediction is the rigid body's)"
     );
     out
 }

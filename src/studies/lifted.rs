@@ -20,8 +20,10 @@ use crate::analysis::lifted::{
     induced_norm, inverse_step_rates, IterationMap, LiftedError, LinearLoop, NominalStep, Output,
 };
 use crate::control::{FeedbackForm, FeedbackLaw, ZeroPhaseLowPass};
+use crate::dynamics::{ChainDescription, NominalModel, RigidBodyModel};
 use crate::experiment::DIVERGING_FACTOR;
 use crate::mujoco::Model;
+use crate::plant::chain_description;
 use crate::scenario::{Law, ValidScenario};
 use crate::study::RunError;
 
@@ -263,15 +265,15 @@ pub fn nominal_step_factory(
             )))
         }
     };
-    loop_factory(scenario, scenario, model, form)
+    loop_factory(scenario, None, model, form)
 }
 
 /// The factory of the closed loop of law (16) in `form` with `scenario`'s gains, trajectory and
-/// nominal model driving the arm of `plant`'s nominal model (the scenario itself for the nominal
-/// loop; one whose `nominal.model` is the plant's MJCF for the plant's rigid-body chain).
+/// nominal model driving `plant`: the same nominal model (`None`, the nominal loop), or the
+/// rigid-body model of a chain (the plant's own, for the loop on the plant).
 fn loop_factory(
     scenario: &ValidScenario,
-    plant: &ValidScenario,
+    plant: Option<ChainDescription>,
     model: &Arc<Model>,
     form: FeedbackForm,
 ) -> Result<impl Fn() -> Result<NominalStep, LiftedError> + Sync, LiftedStudyError> {
@@ -279,17 +281,24 @@ fn loop_factory(
     let gains = scenario.gains.resolve(n).map_err(RunError::from)?;
     let trajectory = scenario.trajectory(n).map_err(RunError::from)?;
     let dt = scenario.dt;
-    let (scenario, plant) = (scenario.clone(), plant.clone());
+    let scenario = scenario.clone();
     let model = model.clone();
     Ok(move || {
-        let build = |s: &ValidScenario| {
-            s.nominal_model(&model)
+        let nominal = || {
+            scenario
+                .nominal_model(&model)
                 .map_err(|e| LiftedError::Model(e.to_string()))
+        };
+        let plant_model: Box<dyn NominalModel> = match &plant {
+            None => nominal()?,
+            Some(chain) => {
+                Box::new(RigidBodyModel::new(chain).map_err(|e| LiftedError::Model(e.to_string()))?)
+            }
         };
         Ok(NominalStep::new(
             FeedbackLaw::new(form, gains.clone()),
-            build(&scenario)?,
-            build(&plant)?,
+            nominal()?,
+            plant_model,
             trajectory.clone(),
             dt,
         ))
@@ -436,8 +445,10 @@ pub struct NewtonPrediction {
     pub joints: usize,
     /// Steps N per iteration.
     pub steps: usize,
-    /// `true` if the plant's rigid-body chain differs from the controller's model (the plant's
-    /// MJCF compiled by MuJoCo, then the Rust rigid-body model of it); `false` for the nominal arm.
+    /// `true` unless the controller's model is the plant's own rigid-body chain (the plant's MJCF
+    /// compiled by MuJoCo, then the Rust rigid-body model of it), the chain the prediction takes
+    /// as the plant; the paper's closed-form model of the built-in arm counts as different (its
+    /// tip inertias are 0, the MJCF's 1e-6 kg·m²).
     pub plant_differs: bool,
     /// ρ of the exact-inverse limit map I − P_plant P_model⁻¹ (the norm-optimal law as r, s → 0),
     /// the largest over the steps ([`inverse_step_rates`]): above 1, a Newton step diverges on
@@ -486,22 +497,23 @@ pub fn predict_norm_optimal(
     let mut s = resolve(&spec.s, "learning.norm_optimal.s").map_err(RunError::from)?;
     let s_robust =
         resolve(&spec.s_robust, "learning.norm_optimal.s_robust").map_err(RunError::from)?;
-    let plant_differs =
-        scenario.plant.model.is_some() && scenario.plant.model != scenario.nominal.model;
-    let as_plant = if plant_differs {
-        scenario
-            .with(|c| c.nominal.model = c.plant.model.clone())
-            .map_err(RunError::from)?
-    } else {
-        scenario.clone()
+    // The plant's own rigid-body chain, as MuJoCo compiled its MJCF; the controller's model is
+    // that chain only if the scenario takes it as the nominal model.
+    let chain = chain_description(model).map_err(|e| {
+        LiftedStudyError::Unsupported(format!("the plant as a rigid-body chain: {e}"))
+    })?;
+    let two_hinges = model.joint_kinds() == [crate::mujoco::JointKind::Hinge; 2];
+    let own_chain = match &scenario.nominal.model {
+        None => !two_hinges,
+        Some(path) => scenario.plant.model.as_ref() == Some(path),
     };
+    let plant_differs = !own_chain;
     let started = std::time::Instant::now();
     let steps = scenario.steps();
     let form = FeedbackForm::ModelBased;
-    let on_model =
-        LinearLoop::along_reference(&loop_factory(scenario, scenario, model, form)?, steps)?;
+    let on_model = LinearLoop::along_reference(&loop_factory(scenario, None, model, form)?, steps)?;
     let on_plant = if plant_differs {
-        LinearLoop::along_reference(&loop_factory(scenario, &as_plant, model, form)?, steps)?
+        LinearLoop::along_reference(&loop_factory(scenario, Some(chain), model, form)?, steps)?
     } else {
         on_model.clone()
     };
