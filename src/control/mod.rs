@@ -17,8 +17,8 @@ pub use learning::{
 };
 pub use limits::{AntiWindup, LimitsError, Saturation, TorqueLimits};
 pub use norm_optimal::{
-    high_frequency_mismatch, minimise, Cost, NormOptimalError, NormOptimalLaw, NormOptimalWeights,
-    SolveReport,
+    high_frequency_mismatch, minimise, switch_to_robust, Cost, NormOptimalError, NormOptimalLaw,
+    NormOptimalWeights, SolveReport,
 };
 pub use qfilter::ZeroPhaseLowPass;
 

@@ -233,15 +233,15 @@ impl NormOptimalLaw {
             return;
         }
         self.mismatch = Some(self.mismatch.map_or(ratio, |m| m.max(ratio)));
-        let over = self
-            .weights
-            .mismatch_limit
-            .is_some_and(|limit| ratio > limit);
-        if over && self.switched.is_none() {
+        if self.switched.is_none()
+            && switch_to_robust(
+                &mut self.s_now,
+                &self.weights.s_robust,
+                self.weights.mismatch_limit,
+                ratio,
+            )
+        {
             self.switched = Some((self.updates, ratio));
-            for (s, robust) in self.s_now.iter_mut().zip(&self.weights.s_robust) {
-                *s = s.max(*robust);
-            }
         }
     }
 }
@@ -300,6 +300,19 @@ impl LearningLaw for NormOptimalLaw {
     ) {
         out.copy_from(&self.delta.column(s));
     }
+}
+
+/// The law's switch: if the mismatch `ratio` is over `limit`, raises each s_j to at least
+/// s_robust_j and returns `true` (the caller switches once); `false`, leaving s, otherwise or
+/// without a limit. The law and its lifted prediction both switch through it.
+pub fn switch_to_robust(s: &mut [f64], s_robust: &[f64], limit: Option<f64>, ratio: f64) -> bool {
+    if !limit.is_some_and(|limit| ratio > limit) {
+        return false;
+    }
+    for (s, robust) in s.iter_mut().zip(s_robust) {
+        *s = s.max(*robust);
+    }
+    true
 }
 
 /// The high-frequency mismatch the law measures after a step Δ: ‖D² miss‖ / ‖D² change‖, with

@@ -484,7 +484,7 @@ pub fn predict_norm_optimal(
     model: &Arc<Model>,
     measure: bool,
 ) -> Result<NewtonPrediction, LiftedStudyError> {
-    use crate::control::{high_frequency_mismatch, minimise, Cost};
+    use crate::control::{high_frequency_mismatch, minimise, switch_to_robust, Cost};
     let Law::NormOptimal(spec) = &scenario.learning.law else {
         return Err(LiftedStudyError::Unsupported(
             "the norm-optimal prediction is for learning.law = \"norm_optimal\"".into(),
@@ -561,11 +561,10 @@ pub fn predict_norm_optimal(
         let expected = on_model.apply(&output, &delta);
         let miss: Vec<f64> = change.iter().zip(&expected).map(|(a, b)| a - b).collect();
         let ratio = high_frequency_mismatch(&miss, &expected, &q);
-        if switched_after.is_none() && spec.mismatch_limit.is_some_and(|l| ratio > l) {
+        if switched_after.is_none()
+            && switch_to_robust(&mut s, &s_robust, spec.mismatch_limit, ratio)
+        {
             switched_after = Some(k + 2);
-            for (s, robust) in s.iter_mut().zip(&s_robust) {
-                *s = s.max(*robust);
-            }
         }
     }
     let measured_rms = if measure {
