@@ -15,12 +15,10 @@ use crate::Failure;
 /// models loaded, every case run and written. Returns the wall time and the time the cases spent
 /// in their runs (the loop and the d̂ check, as each case records it), s.
 fn timed_sweep(path: &Path, threads: usize) -> Result<[f64; 2], Failure> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
+    let pool = crate::workers::Workers::new(threads)
         .map_err(|e| Failure::output(format!("cannot start {threads} threads: {e}")))?;
     let out = tempfile::tempdir().map_err(Failure::output)?;
-    pool.install(|| {
+    let timed = pool.install(|| {
         let started = Instant::now();
         let sweep = Sweep::from_file(path).map_err(Failure::input)?;
         let dir = SweepDir::open(out.path(), &sweep).map_err(Failure::output)?;
@@ -33,7 +31,9 @@ fn timed_sweep(path: &Path, threads: usize) -> Result<[f64; 2], Failure> {
             .map_err(Failure::output)?;
         let wall = started.elapsed().as_secs_f64();
         Ok([wall, records.iter().map(|r| r.simulation_time_s).sum()])
-    })
+    });
+    pool.join();
+    timed
 }
 
 /// The fastest and the median of `v`.

@@ -24,6 +24,7 @@ mod robustness;
 mod run;
 mod scenario_args;
 mod sweep;
+mod workers;
 
 pub use scenario_args::{
     build_scenario, in_config, validated, with_flags, OutputArgs, ScenarioArgs,
@@ -142,7 +143,7 @@ const MAX_THREADS_PER_CORE: usize = 4;
 /// Rayon's pool for the command: `RAYON_NUM_THREADS` (or one thread per core), at most
 /// [`MAX_THREADS_PER_CORE`] per core; if threads cannot be started (`ulimit -u`), a pool of the
 /// main thread alone, which then does all the work.
-fn thread_pool() -> Result<rayon::ThreadPool, Failure> {
+fn thread_pool() -> Result<workers::Workers, Failure> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let wanted = std::env::var("RAYON_NUM_THREADS")
         .ok()
@@ -150,15 +151,8 @@ fn thread_pool() -> Result<rayon::ThreadPool, Failure> {
         .filter(|&n| n > 0)
         .unwrap_or(cores);
     let n = wanted.min(MAX_THREADS_PER_CORE * cores);
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .or_else(|_| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(1)
-                .use_current_thread()
-                .build()
-        })
+    workers::Workers::new(n)
+        .or_else(|_| workers::Workers::new(0))
         .map_err(|e| Failure::output(format!("cannot start the worker threads: {e}")))
 }
 
@@ -183,6 +177,8 @@ fn main() -> ExitCode {
         Some(Command::Sweep(args)) => sweep::sweep(args),
         Some(Command::Render(args)) => render::render(args),
     });
+    // Before anything is reported: a worker that rendered must be gone before `exit` runs.
+    pool.join();
     // Output the reader closed (`| head`) is not an error; output that could not be written is,
     // reported once everything else is done (the files are written by then).
     let result = match (result, console::stdout_error()) {
