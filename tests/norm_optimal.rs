@@ -228,6 +228,56 @@ fn one_step_rate(plant: &str) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The first step's acceleration, rad/s², of `plant` held at rest at q = (−1.5, 0) rad (the
+/// reference's start) by its gravity torque plus `extra` N·m on joint 1.
+fn acceleration_from_rest(plant: Option<&str>, extra: f64) -> Vec<f64> {
+    use mj_ilc::mujoco::Data;
+    let dt = Scenario::default().dt;
+    let model = match plant {
+        Some(name) => PlantVariant::find(name).unwrap().load(dt).unwrap(),
+        None => load_arm_model(None, dt).unwrap(),
+    };
+    let mut data = Data::new(model);
+    data.qpos_mut().copy_from_slice(&[-1.5, 0.0]);
+    data.qacc_mut().fill(0.0);
+    data.inverse();
+    let hold = data.qfrc_inverse().to_vec();
+    data.reset();
+    data.qpos_mut().copy_from_slice(&[-1.5, 0.0]);
+    data.qfrc_applied_mut()
+        .copy_from_slice(&[hold[0] + extra, hold[1]]);
+    data.step();
+    data.qacc().to_vec()
+}
+
+/// Why the norm-optimal law is slow on the friction plants only while the joints stick (all of
+/// its error left at k = 20 is in the first 0.3 s and the last 0.4 s, where the reference is
+/// slowest): a stuck joint's MuJoCo friction constraint (soft, impedance 0.9) passes on only a
+/// few per cent of a change of torque to the acceleration, and the frictionless model's Newton
+/// step is realised at that fraction. Measured for 0.5 N·m on joint 1 from rest (below the
+/// frictionloss, 1 and 5 N·m): (0.0693, −0.0479) rad/s² against (1.000, −1.714) without friction,
+/// 6.9 % and 2.8 %, the same on `friction` and `friction_strong` (the creep is set by the
+/// constraint's softness, not by its limit). Bounds: below 1 − 0.9 = 10 %, the most the
+/// constraint's impedance lets through, and above 0 (the joint creeps; it is not locked).
+#[test]
+fn a_stuck_joint_passes_a_few_per_cent_of_a_torque_change() {
+    let free = acceleration_from_rest(None, 0.5);
+    assert!(free.iter().all(|a| a.abs() > 0.5), "{free:?}");
+    for plant in ["friction", "friction_strong"] {
+        let held = acceleration_from_rest(Some(plant), 0.5);
+        for (j, (h, f)) in held.iter().zip(&free).enumerate() {
+            let passed = h / f;
+            assert!(
+                passed > 0.0 && passed < 0.1,
+                "{plant}, joint {}: {passed}",
+                j + 1
+            );
+        }
+        let still = acceleration_from_rest(Some(plant), 0.0);
+        assert!(still.iter().all(|a| a.abs() < 1e-9), "{plant}: {still:?}");
+    }
+}
+
 /// Why the plain law (no switch to s_robust) diverges on `distributed` and on no other plant,
 /// before running it: a Newton step
 /// on the model inverts the model's one-step response, and the plant's differs by
