@@ -173,6 +173,7 @@ type DestroyContext = unsafe extern "C" fn(EglDisplay, EglContext) -> EglBoolean
 type MakeCurrent =
     unsafe extern "C" fn(EglDisplay, EglSurface, EglSurface, EglContext) -> EglBoolean;
 type GetCurrentContext = unsafe extern "C" fn() -> EglContext;
+type ReleaseThread = unsafe extern "C" fn() -> EglBoolean;
 type GlGetString = unsafe extern "C" fn(u32) -> *const u8;
 type GlGetStringi = unsafe extern "C" fn(u32, u32) -> *const u8;
 type GlGetIntegerv = unsafe extern "C" fn(u32, *mut i32);
@@ -190,6 +191,7 @@ struct Api {
     destroy_context: DestroyContext,
     make_current: MakeCurrent,
     get_current_context: GetCurrentContext,
+    release_thread: ReleaseThread,
     gl_get_string: GlGetString,
     gl_get_stringi: GlGetStringi,
     gl_get_integerv: GlGetIntegerv,
@@ -286,6 +288,8 @@ impl Api {
                 symbol::<GetCurrentContext>(library, "eglGetCurrentContext")?,
             )
         };
+        // SAFETY: as above (EGL 1.2).
+        let release_thread = unsafe { symbol::<ReleaseThread>(library, "eglReleaseThread")? };
         // SAFETY: each type is the function's signature in the OpenGL headers (GLAPIENTRY is the
         // C calling convention on Linux).
         let gl = unsafe {
@@ -312,6 +316,7 @@ impl Api {
             destroy_context,
             make_current,
             get_current_context,
+            release_thread,
             gl_get_string,
             gl_get_stringi,
             gl_get_integerv,
@@ -719,6 +724,18 @@ impl Drop for GlContext {
         // SAFETY: the context was made on this display by `new`, is owned by this value alone and
         // is destroyed once. A failure could not be reported from drop, and leaves nothing to undo.
         unsafe { (egl.api.destroy_context)(egl.display, self.context) };
+        // With no context left current on this thread, its EGL state is freed now, while the
+        // thread lives. Otherwise glvnd frees it as the thread ends, and if that is while the
+        // process exits, libEGL's own destructor frees it too: a double free, seen as SIGSEGV
+        // or SIGABRT after the work was done (about one `mj_ilc render` in 70 on a worker
+        // thread). A later context on the thread starts afresh.
+        // SAFETY: eglGetCurrentContext and eglReleaseThread have no preconditions; with no
+        // context current, eglReleaseThread unbinds nothing another value relies on.
+        unsafe {
+            if (egl.api.get_current_context)().is_null() {
+                (egl.api.release_thread)();
+            }
+        }
     }
 }
 

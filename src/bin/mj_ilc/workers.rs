@@ -5,7 +5,9 @@
 //! the stills are rendered on one) then frees glvnd's per-thread state as it ends, while `exit`
 //! runs `libEGL.so.1`'s destructor, which frees the same state: a double free that killed about
 //! one `mj_ilc render` in 70 with SIGSEGV or SIGABRT after its work was done and its file written.
-//! [`Workers::join`] waits for every thread to be gone first.
+//! [`Workers::join`] waits for every thread to be gone first. (The renderer now also frees its
+//! thread's EGL state when its context goes, which alone removed the crash too: 0 in 400 runs.
+//! The join keeps any other library's thread state out of the same race.)
 
 use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
