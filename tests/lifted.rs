@@ -153,7 +153,10 @@ fn the_linear_map_predicts_a_run_with_q_filter_and_forgetting() {
     };
     let result = analyse(&s, &model, &options).unwrap();
     let predicted = &result.leads[0].at_scenario_eta.predicted_rms;
-    assert_eq!(result.leads[0].at_scenario_eta.rho, None, "not triangular");
+    // Not triangular: ρ is Arnoldi's (with its bound), below 1 as the run's floor requires.
+    let at = &result.leads[0].at_scenario_eta;
+    assert!(at.rho_bound.is_some_and(|b| b < 1e-3), "{at:?}");
+    assert!(at.rho.is_some_and(|r| r < 1.0), "{at:?}");
     let run = mj_ilc::study::run_outcome(&s, &model, &mut |_, _| {}).unwrap();
     let measured: Vec<f64> = run.iterations.iter().map(|i| i.rms_error).collect();
     assert_eq!(predicted.len(), measured.len());
@@ -241,6 +244,72 @@ fn norm_and_spectral_radius_match_the_dense_map() {
     }
 }
 
+/// Where T is not triangular (a Q-filter, a lead of 2), ρ is Arnoldi's estimate on T and Tᵀ.
+/// On a 0.3 s horizon (the state 602 long with the filter) the dense map's eigenvalues check
+/// it: where the estimate is usable, it is the dense map's largest eigenvalue modulus within
+/// its bound plus 1e-10, the dense solver's own rounding being of the same order as the bound
+/// (measured: within 7e-14 with bounds of 3e-16 to 1.2e-13, with the 20 Hz filter at η = 3 …
+/// 300, after 45 to 100 steps; the filtered maps are close enough to normal for a dense
+/// eigensolver to be a check). Lead 2 without a filter ends unusable (bound 1.2e-3 after 400
+/// steps; 1.02992 against the dense 1.02997). And a triangular map's estimate is not usable,
+/// as it must not be: there even the dense eigensolver returns 3.55 for ρ = 0.975 (η = 100,
+/// lead 1).
+#[test]
+fn arnoldi_gives_the_dense_maps_spectral_radius_where_it_is_usable() {
+    use mj_ilc::control::arnoldi::{spectral_radius, RadiusEstimate};
+    let (s, model) = paper(0.3);
+    let system = linear(&s, &model);
+    let filter = Some(ZeroPhaseLowPass::new(20.0, s.dt));
+    let mut usable = 0;
+    for (lead, eta, filter) in [
+        (1, 3.0, filter),
+        (1, 30.0, filter),
+        (1, 300.0, filter),
+        (0, 3.0, filter),
+        (2, 10.0, None),
+        (1, 100.0, None),
+    ] {
+        let map = IterationMap {
+            system: &system,
+            z: Output::z(&[120.0, 120.0]),
+            eta: vec![eta, eta],
+            lead,
+            forgetting: 0.0,
+            filter,
+        };
+        let dim = map.dim();
+        let estimate = spectral_radius(&|v| map.apply(v), &|w| map.adjoint(w), dim, 400, &|e| {
+            e.stable && e.bound <= 1e-12
+        })
+        .unwrap();
+        let label = format!("lead {lead}, η {eta}, filter {}", filter.is_some());
+        if let Some(rho) = map.spectral_radius() {
+            assert!(!estimate.usable(), "{label}: {estimate:?} (exact ρ {rho})");
+            continue;
+        }
+        let mut dense = nalgebra::DMatrix::zeros(dim, dim);
+        for c in 0..dim {
+            let mut e = vec![0.0; dim];
+            e[c] = 1.0;
+            dense.set_column(c, &nalgebra::DVector::from_vec(map.apply(&e)));
+        }
+        let top = dense
+            .complex_eigenvalues()
+            .iter()
+            .map(|c| c.norm())
+            .fold(0.0, f64::max);
+        if RadiusEstimate::usable(&estimate) {
+            usable += 1;
+            assert!(
+                (estimate.rho - top).abs() <= estimate.bound + 1e-10,
+                "{label}: {estimate:?} against the dense {top}"
+            );
+        }
+    }
+    // The four filtered maps at least (lead 2 without a filter may or may not be usable).
+    assert!(usable >= 4, "{usable} usable estimates");
+}
+
 /// The analysis predicts the measured limits. `mj_ilc eta-limit` on the paper's scenario
 /// (1000 iterations, tolerance 2 %) measured lead 1 bounded at η = 18.4, lead 0 below 2.25
 /// (README, *Long horizons*); the linear map's 1000-iteration run must put lead 1 within 15 % of
@@ -324,8 +393,8 @@ fn lifted_command_prints_json_and_refuses_bad_input() {
     for f in ["lifted.json", "lifted.png", "lifted.svg", "manifest.json"] {
         assert!(dir.path().join("out").join(f).is_file(), "{f}");
     }
-    // An n-joint scenario, with the Q-filter it sets: ρ is not computed there (the map is not
-    // triangular), the norm and the linear map's run are.
+    // An n-joint scenario, with the Q-filter it sets: ρ is Arnoldi's there (the map is not
+    // triangular), with its bound where usable; the norm and the linear map's run are given.
     let planar3 = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/models/scenarios/planar3_exact.json"
@@ -352,7 +421,12 @@ fn lifted_command_prints_json_and_refuses_bad_input() {
     let json: serde_json::Value = serde_json::from_str(&common::stdout(&o)).unwrap();
     assert_eq!(json["joints"], 3, "{json}");
     for lead in json["leads"].as_array().unwrap() {
-        assert!(lead["at_scenario_eta"]["rho"].is_null(), "{lead}");
+        assert_eq!(lead["rho_method"], "arnoldi", "{lead}");
+        let at = &lead["at_scenario_eta"];
+        assert_eq!(at["rho"].is_null(), at["rho_bound"].is_null(), "{lead}");
+        if let (Some(rho), Some(bound)) = (at["rho"].as_f64(), at["rho_bound"].as_f64()) {
+            assert!(bound <= 1e-3 * rho.max(1.0), "{lead}");
+        }
         assert!(lead["at_scenario_eta"]["norm"].as_f64().unwrap() > 0.0);
         assert!(lead["eta_max_predicted"].as_f64().is_some(), "{lead}");
     }

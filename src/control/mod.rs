@@ -4,6 +4,7 @@
 //! It sees only the sample index (hence t), the measured q and q̇, and its own memory; it computes
 //! everything else from its [`NominalModel`], which may differ from the plant.
 
+pub mod arnoldi;
 mod feedback;
 mod learning;
 pub mod lifted;

@@ -7,6 +7,7 @@ use crate::scenario::{PerJoint, Scenario};
 use crate::studies::bench::LoopBench;
 use crate::studies::compare::{Row, CHECKPOINTS, THRESHOLDS};
 use crate::studies::eta_limit::Limit;
+use crate::studies::lifted::RhoMethod;
 use crate::studies::robustness::RobustnessRow;
 use crate::study::DhatCheck;
 
@@ -229,10 +230,16 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     row(
         &mut out,
         "ρ < 1 (converges, after any transient)",
-        &|d| match (d.at_scenario_eta.rho, d.eta_max_rho) {
-            (None, _) => "not computed".into(),
-            (Some(r), None) if d.lead == 0 => format!("none (ρ = {r})"),
-            (_, v) => cell(v),
+        &|d| match (d.rho_method, d.at_scenario_eta.rho, d.eta_max_rho) {
+            (RhoMethod::Arnoldi, _, None) => "not computed".into(),
+            (RhoMethod::Triangular, Some(r), None) if d.lead == 0 => format!("none (ρ = {r})"),
+            (_, _, v) => match d.eta_max_rho_bracket {
+                Some(b) if d.eta_max_rho_open => format!("≥ {:.4}", b[0]),
+                Some(b) if b[1].is_finite() && b[1] / b[0] > 1.0 + o.tolerance * 1.001 => {
+                    format!("{:.4}–{:.4}", b[0], b[1])
+                }
+                _ => cell(v),
+            },
         },
     );
     row(
@@ -276,10 +283,13 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     if let Some(d) = l.leads.first() {
         let _ = writeln!(out, "at the scenario's η = {}:", d.at_scenario_eta.eta);
     }
-    row(&mut out, "ρ", &|d| {
-        d.at_scenario_eta
-            .rho
-            .map_or("not computed".into(), |r| format!("{r:.6}"))
+    row(&mut out, "ρ (exact, or Arnoldi ± its bound)", &|d| match (
+        d.at_scenario_eta.rho,
+        d.at_scenario_eta.rho_bound,
+    ) {
+        (None, _) => "not computed".into(),
+        (Some(r), None) => format!("{r:.6}"),
+        (Some(r), Some(b)) => format!("{r:.6} ± {:.0e}", b.max(1e-15)),
     });
     row(&mut out, "‖T‖₂ (Lanczos)", &|d| {
         format!("{:.6}", d.at_scenario_eta.norm)
@@ -331,14 +341,29 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
 fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
     let mut out = Vec::new();
     let measured = d.measured.as_ref().map(|m| m.bounded);
-    if d.at_scenario_eta.rho.is_none() {
-        out.push(
-            "ρ not computed: with a Q-filter, or a lead of 2 samples or more, T is not block \
-             triangular (the filter is not causal; the lead reads ahead), and its eigenvalues \
-             say little about a map this far from normal; the linear map's run is the \
-             prediction"
-                .into(),
-        );
+    if d.rho_method == RhoMethod::Arnoldi {
+        if let (true, Some([lo, hi])) = (d.eta_max_rho_open, d.eta_max_rho_bracket) {
+            out.push(format!(
+                "ρ < 1 decided up to η = {lo:.4}; at {hi:.4} Arnoldi's bound was not clear of 1, \
+                 so the limit is only known to be at least {lo:.4}"
+            ));
+        }
+        out.push(if d.at_scenario_eta.rho.is_none() || d.eta_max_rho.is_none() {
+            format!(
+                "ρ not computed (at η = {} or at some probe of its limit): T is not block \
+                 triangular (the Q-filter is not causal; a lead of 2 or more reads ahead), and \
+                 Arnoldi on T and Tᵀ found no estimate whose first-order bound was below 1e-3 \
+                 within {} steps: the map is too far from normal for its eigenvalues to be \
+                 computed; the linear map's run is the prediction",
+                d.at_scenario_eta.eta,
+                crate::studies::lifted::ARNOLDI_STEPS
+            )
+        } else {
+            "ρ estimated by Arnoldi on T and Tᵀ (T is not block triangular: the Q-filter is not \
+             causal, a lead of 2 or more reads ahead), with a first-order bound from the \
+             eigenvalue's condition number; ρ < 1 decided only where the bound is clear of 1"
+                .into()
+        });
     } else if d.lead == 0 && d.at_scenario_eta.rho == Some(1.0) {
         out.push(
             "ρ = 1 for every η: input i is updated from z(t_i), which only earlier inputs move, \

@@ -19,6 +19,7 @@ use serde::Serialize;
 use crate::analysis::lifted::{
     induced_norm, inverse_step_rates, IterationMap, LiftedError, LinearLoop, NominalStep, Output,
 };
+use crate::control::arnoldi::{self, RadiusEstimate};
 use crate::control::{FeedbackForm, FeedbackLaw, ZeroPhaseLowPass};
 use crate::dynamics::{ChainDescription, NominalModel, RigidBodyModel};
 use crate::experiment::DIVERGING_FACTOR;
@@ -35,10 +36,31 @@ const LANCZOS_STEPS: usize = 150;
 /// Relative change of the largest Ritz value at which Lanczos stops.
 const LANCZOS_TOLERANCE: f64 = 1e-10;
 
+/// Arnoldi steps at most for one ρ where T is not triangular (each one forward sweep on T and
+/// one adjoint sweep on Tᵀ; 400 basis vectors of each kept: 150 MB for a six-joint arm over
+/// 4001 samples).
+pub const ARNOLDI_STEPS: usize = 400;
+
+/// The relative bound at which an Arnoldi estimate of ρ is precise enough to stop early (the
+/// table prints six digits).
+const ARNOLDI_PRECISE: f64 = 1e-7;
+
+/// How ρ was had.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RhoMethod {
+    /// Exactly, from the diagonal blocks: T is block lower triangular (lead 0 or 1, no Q-filter).
+    Triangular,
+    /// Estimated by Arnoldi on T and Tᵀ, with a first-order error bound
+    /// ([`crate::control::arnoldi`]); `None` where the estimate was not usable.
+    Arnoldi,
+}
+
 /// What to compute.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Options {
-    /// Leads, samples (ρ is computed, exactly, for 0 and 1 without a Q-filter).
+    /// Leads, samples (ρ is exact for 0 and 1 without a Q-filter, estimated by Arnoldi
+    /// otherwise).
     pub leads: Vec<usize>,
     /// Iterations over which the predicted (and measured) run must stay bounded.
     pub horizon: usize,
@@ -77,9 +99,11 @@ pub enum LiftedStudyError {
 pub struct Point {
     /// η of the largest joint, N·m·s/rad.
     pub eta: f64,
-    /// Spectral radius of T, exact where T is block triangular (leads 0 and 1, no Q-filter);
-    /// `None` elsewhere (not computed).
+    /// Spectral radius of T: exact where T is block triangular (leads 0 and 1, no Q-filter),
+    /// else Arnoldi's estimate (see `rho_bound`); `None` where that estimate was not usable.
     pub rho: Option<f64>,
+    /// The first-order bound on Arnoldi's error in `rho`; `None` where ρ is exact or unknown.
+    pub rho_bound: Option<f64>,
     /// Induced 2-norm of T (Lanczos on TᵀT).
     pub norm: f64,
 }
@@ -89,8 +113,19 @@ pub struct Point {
 pub struct Lead {
     /// The lead, samples.
     pub lead: usize,
-    /// Largest η with ρ < 1; `None` where no η gives ρ < 1 (lead 0: ρ = 1 for every η).
+    /// How ρ is had for this lead.
+    pub rho_method: RhoMethod,
+    /// Largest η with ρ < 1 (closed form for lead 1 without forgetting or filter, else by
+    /// bisection on ρ); `None` where no η gives ρ < 1 (lead 0 without forgetting: ρ = 1 for
+    /// every η), or where Arnoldi could not say on which side of 1 ρ lies at some probe.
     pub eta_max_rho: Option<f64>,
+    /// Where that limit was bracketed without the closed form: [largest η decided ρ < 1,
+    /// smallest η above it not decided so] (the upper end infinite if ρ < 1 over the range);
+    /// wider than the bisection's tolerance where a probe could not be decided.
+    pub eta_max_rho_bracket: Option<[f64; 2]>,
+    /// The bracket's upper end is not decided ρ ≥ 1 either (Arnoldi's bound not clear of 1
+    /// there): `eta_max_rho` is then only a lower bound of the limit.
+    pub eta_max_rho_open: bool,
     /// Largest η found with the induced norm < 1 (monotone convergence of δd̂ in the 2-norm);
     /// `None` where no η in the range gives it.
     pub eta_max_norm: Option<f64>,
@@ -115,8 +150,10 @@ pub struct Lead {
 pub struct AtEta {
     /// η of the largest joint.
     pub eta: f64,
-    /// Spectral radius, where T is block triangular (`None`: not computed).
+    /// Spectral radius, as in [`Point::rho`].
     pub rho: Option<f64>,
+    /// As in [`Point::rho_bound`].
+    pub rho_bound: Option<f64>,
     /// Induced 2-norm.
     pub norm: f64,
     /// The predicted run's largest growth of the RMS error over its smallest earlier value.
@@ -218,6 +255,95 @@ impl LinearModel {
 
     fn norm(&self, lead: usize, eta: f64) -> f64 {
         induced_norm(&self.map(lead, eta), LANCZOS_STEPS, LANCZOS_TOLERANCE).0
+    }
+
+    /// Arnoldi's estimate of ρ(T) at `eta`, stopping at the first estimate `done` accepts.
+    fn arnoldi(
+        &self,
+        lead: usize,
+        eta: f64,
+        done: &dyn Fn(&RadiusEstimate) -> bool,
+    ) -> Option<RadiusEstimate> {
+        let map = self.map(lead, eta);
+        arnoldi::spectral_radius(
+            &|v| map.apply(v),
+            &|w| map.adjoint(w),
+            map.dim(),
+            ARNOLDI_STEPS,
+            done,
+        )
+    }
+
+    /// ρ(T) at `eta` and Arnoldi's bound on it: exact (no bound) where T is triangular, else
+    /// the usable estimate, else neither.
+    fn rho(&self, lead: usize, eta: f64) -> (Option<f64>, Option<f64>) {
+        if let Some(rho) = self.map(lead, eta).spectral_radius() {
+            return (Some(rho), None);
+        }
+        let precise = |e: &RadiusEstimate| e.stable && e.bound <= ARNOLDI_PRECISE * e.rho.max(1.0);
+        match self.arnoldi(lead, eta, &precise) {
+            Some(e) if e.usable() => (Some(e.rho), Some(e.bound)),
+            _ => (None, None),
+        }
+    }
+
+    /// Whether ρ(T) < 1 at `eta`, where that can be said (exactly, or with Arnoldi's bound
+    /// clear of 1).
+    fn rho_below_one(&self, lead: usize, eta: f64) -> Option<bool> {
+        if let Some(rho) = self.map(lead, eta).spectral_radius() {
+            return Some(rho < 1.0);
+        }
+        let decided = |e: &RadiusEstimate| e.usable() && (e.rho - 1.0).abs() > e.bound;
+        self.arnoldi(lead, eta, &decided)
+            .filter(|e| decided(e))
+            .map(|e| e.rho < 1.0)
+    }
+
+    /// The largest η in the range with ρ < 1, and the bracket it was found in: in closed form
+    /// for lead 1 without forgetting or filter; else by bisection on ρ, from the bracket the
+    /// `curve` (ascending η, its ρ already computed: the curve's points and the scenario's η)
+    /// gives, from the last point decided below 1 towards the next, stopping where a probe
+    /// cannot be decided (`None` if no point is decided below 1; [η, ∞] if the last point is);
+    /// and whether the upper end is undecided.
+    fn eta_max_rho(
+        &self,
+        lead: usize,
+        curve: &[Point],
+        tolerance: f64,
+    ) -> (Option<f64>, Option<[f64; 2]>, bool) {
+        if let Some(scale) = self.map(lead, 1.0).rho_limit_scale() {
+            return (Some(scale), None, false);
+        }
+        let below = |p: &Point| match (p.rho, p.rho_bound) {
+            (Some(r), None) => Some(r < 1.0),
+            (Some(r), Some(b)) if (r - 1.0).abs() > b => Some(r < 1.0),
+            _ => None,
+        };
+        // The last curve point decided below 1, and the one after it.
+        let Some(i) = curve.iter().rposition(|p| below(p) == Some(true)) else {
+            return (None, None, false);
+        };
+        let Some(next) = curve.get(i + 1) else {
+            return (
+                Some(curve[i].eta),
+                Some([curve[i].eta, f64::INFINITY]),
+                false,
+            );
+        };
+        let (mut lo, mut hi) = (curve[i].eta, next.eta);
+        let mut open = below(next).is_none();
+        while hi / lo > 1.0 + tolerance {
+            let mid = (lo * hi).sqrt();
+            match self.rho_below_one(lead, mid) {
+                Some(true) => lo = mid,
+                Some(false) => {
+                    hi = mid;
+                    open = false;
+                }
+                None => break,
+            }
+        }
+        (Some(lo), Some([lo, hi]), open)
     }
 }
 
@@ -369,20 +495,22 @@ pub fn analyse(
     let (lo, hi, tol) = (options.low, options.high, options.tolerance);
     let mut leads = Vec::new();
     for &lead in &options.leads {
-        let rho = |eta: f64| linear.map(lead, eta).spectral_radius();
-        let eta_max_rho = if lead == 1 {
-            linear.map(lead, 1.0).rho_limit_scale()
+        let rho_method = if linear.map(lead, 1.0).spectral_radius().is_some() {
+            RhoMethod::Triangular
         } else {
-            None
+            RhoMethod::Arnoldi
         };
+
         let norm_bracket = largest(lo, hi, tol, |eta| linear.norm(lead, eta) < 1.0);
         let predicted_bracket = largest(lo, hi, tol, |eta| {
             linear.bounded(lead, eta, options.horizon)
         });
         let predicted_rms = linear.predicted_rms(lead, eta_now, scenario.iterations);
+        let (rho, rho_bound) = linear.rho(lead, eta_now);
         let at_scenario_eta = AtEta {
             eta: eta_now,
-            rho: rho(eta_now),
+            rho,
+            rho_bound,
             norm: linear.norm(lead, eta_now),
             predicted_max_growth: max_growth(&linear.predicted_rms(lead, eta_now, options.horizon)),
             predicted_rms,
@@ -391,16 +519,31 @@ pub fn analyse(
         let curve = (0..points)
             .map(|p| {
                 let eta = lo * (hi / lo).powf(p as f64 / (points - 1) as f64);
+                let (rho, rho_bound) = linear.rho(lead, eta);
                 Point {
                     eta,
-                    rho: rho(eta),
+                    rho,
+                    rho_bound,
                     norm: linear.norm(lead, eta),
                 }
             })
-            .collect();
+            .collect::<Vec<Point>>();
+        let mut known = curve.clone();
+        known.push(Point {
+            eta: at_scenario_eta.eta,
+            rho: at_scenario_eta.rho,
+            rho_bound: at_scenario_eta.rho_bound,
+            norm: at_scenario_eta.norm,
+        });
+        known.sort_by(|a, b| a.eta.total_cmp(&b.eta));
+        let (eta_max_rho, eta_max_rho_bracket, eta_max_rho_open) =
+            linear.eta_max_rho(lead, &known, tol);
         leads.push(Lead {
             lead,
+            rho_method,
             eta_max_rho,
+            eta_max_rho_bracket,
+            eta_max_rho_open,
             eta_max_norm: norm_bracket.map(|b| b[0]),
             eta_max_norm_bracket: norm_bracket,
             eta_max_predicted: predicted_bracket.map(|b| b[0]),

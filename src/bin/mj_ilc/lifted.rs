@@ -20,7 +20,8 @@ use crate::{commit, result_set, validated, with_flags, Failure, ScenarioArgs};
 #[derive(Debug, Args)]
 pub struct LiftedArgs {
     /// Leads to analyse (comma-separated samples; ρ is exact for 0 and 1 without a Q-filter,
-    /// where the map is block triangular, and not computed otherwise) [default: 0,1]
+    /// where the map is block triangular, and estimated by Arnoldi otherwise, where the map
+    /// allows) [default: 0,1]
     #[arg(long, value_name = "LEADS", value_delimiter = ',', default_values_t = [0usize, 1])]
     leads: Vec<usize>,
 
