@@ -174,6 +174,35 @@ fn the_linear_map_predicts_a_run_with_q_filter_and_forgetting() {
     }
 }
 
+/// Law (17)'s map on the paper's σ = 120 with η on both joints, no forgetting.
+fn paper_map(
+    system: &LinearLoop,
+    lead: usize,
+    eta: f64,
+    filter: Option<ZeroPhaseLowPass>,
+) -> IterationMap<'_> {
+    IterationMap {
+        system,
+        z: Output::z(&[120.0, 120.0]),
+        eta: vec![eta, eta],
+        lead,
+        forgetting: 0.0,
+        filter,
+    }
+}
+
+/// The map formed densely, column by column from its products.
+fn dense(map: &IterationMap<'_>) -> nalgebra::DMatrix<f64> {
+    let dim = map.dim();
+    let mut dense = nalgebra::DMatrix::zeros(dim, dim);
+    for c in 0..dim {
+        let mut e = vec![0.0; dim];
+        e[c] = 1.0;
+        dense.set_column(c, &nalgebra::DVector::from_vec(map.apply(&e)));
+    }
+    dense
+}
+
 /// On a 0.3 s horizon (600 inputs) the iteration map is formed densely from its products: its
 /// largest singular value equals the Lanczos norm to 1e-6 (Lanczos gives a lower bound that
 /// creeps up to the top of a cluster of singular values within 1e-7 of each other), and it is
@@ -184,20 +213,8 @@ fn norm_and_spectral_radius_match_the_dense_map() {
     let system = linear(&s, &model);
     let dim = system.steps() * system.dof();
     for (lead, eta) in [(1, 3.0), (1, 30.0), (1, 300.0), (0, 3.0)] {
-        let map = IterationMap {
-            system: &system,
-            z: Output::z(&[120.0, 120.0]),
-            eta: vec![eta, eta],
-            lead,
-            forgetting: 0.0,
-            filter: None,
-        };
-        let mut dense = nalgebra::DMatrix::zeros(dim, dim);
-        for c in 0..dim {
-            let mut e = vec![0.0; dim];
-            e[c] = 1.0;
-            dense.set_column(c, &nalgebra::DVector::from_vec(map.apply(&e)));
-        }
+        let map = paper_map(&system, lead, eta, None);
+        let dense = dense(&map);
         let top = dense.singular_values().max();
         let (norm, _) = induced_norm(&map, 400, 1e-12);
         assert!(
@@ -269,14 +286,7 @@ fn arnoldi_gives_the_dense_maps_spectral_radius_where_it_is_usable() {
         (2, 10.0, None),
         (1, 100.0, None),
     ] {
-        let map = IterationMap {
-            system: &system,
-            z: Output::z(&[120.0, 120.0]),
-            eta: vec![eta, eta],
-            lead,
-            forgetting: 0.0,
-            filter,
-        };
+        let map = paper_map(&system, lead, eta, filter);
         let dim = map.dim();
         let estimate = spectral_radius(&|v| map.apply(v), &|w| map.adjoint(w), dim, 400, &|e| {
             e.stable && e.bound <= 1e-12
@@ -287,13 +297,7 @@ fn arnoldi_gives_the_dense_maps_spectral_radius_where_it_is_usable() {
             assert!(!estimate.usable(), "{label}: {estimate:?} (exact ρ {rho})");
             continue;
         }
-        let mut dense = nalgebra::DMatrix::zeros(dim, dim);
-        for c in 0..dim {
-            let mut e = vec![0.0; dim];
-            e[c] = 1.0;
-            dense.set_column(c, &nalgebra::DVector::from_vec(map.apply(&e)));
-        }
-        let top = dense
+        let top = dense(&map)
             .complex_eigenvalues()
             .iter()
             .map(|c| c.norm())
