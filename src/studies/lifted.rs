@@ -119,8 +119,8 @@ pub struct Lead {
     /// bisection on ρ); `None` where no η gives ρ < 1 (lead 0 without forgetting: ρ = 1 for
     /// every η), or where Arnoldi could not say on which side of 1 ρ lies at some probe.
     pub eta_max_rho: Option<f64>,
-    /// Where that limit was bracketed without the closed form: [largest η decided ρ < 1,
-    /// smallest η above it not decided so] (the upper end infinite if ρ < 1 over the range);
+    /// Where that limit was bracketed without the closed form: the largest η decided ρ < 1 and
+    /// the smallest η above it not decided so (the upper end infinite if ρ < 1 over the range);
     /// wider than the bisection's tolerance where a probe could not be decided.
     pub eta_max_rho_bracket: Option<[f64; 2]>,
     /// The bracket's upper end is not decided ρ ≥ 1 either (Arnoldi's bound not clear of 1
