@@ -108,6 +108,23 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
     if matches!(scenario.learning.law, Law::NormOptimal(_)) {
         return norm_optimal(args, &scenario, &model, set, &plant);
     }
+    let estimated: Vec<String> = args
+        .leads
+        .iter()
+        .filter(|&&l| l >= 2 || scenario.learning.qfilter_hz.is_some())
+        .map(|l| l.to_string())
+        .collect();
+    if !estimated.is_empty() {
+        errln!(
+            "estimating: ρ by Arnoldi on T and Tᵀ for lead{} {} (the map is not triangular \
+             there), at {} η and the probes of its limit, each up to {} steps: minutes on a \
+             full horizon",
+            if estimated.len() == 1 { "" } else { "s" },
+            estimated.join(", "),
+            options.points + 1,
+            lifted::ARNOLDI_STEPS
+        );
+    }
     if options.measure {
         errln!(
             "measuring: the eta-limit bisection over {}-iteration MuJoCo runs (--no-measure skips it)",
