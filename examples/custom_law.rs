@@ -3,14 +3,19 @@
 //! the alignment a held torque needs), with law (16) as the feedback. Γ = diag(σ_j η_j) from the
 //! scenario's gains: law (17) without its ė term, so each joint learns in proportion to its inertia.
 //!
+//! The scenario's plan gives every other piece (the nominal model, the trajectory, the setup);
+//! only the controller is the user's.
+//!
 //! `cargo run --release --example custom_law` (from the repository root).
 
 use mj_ilc::control::{
-    DobIlc, FeedbackForm, FeedbackLaw, Feedforward, LearningLaw, LearningOptions, Record,
+    DobIlc, DobIlcParts, FeedbackForm, FeedbackGains, FeedbackLaw, Feedforward, Learned,
+    LearningError, LearningLaw, LearningOptions, UpdateInput,
 };
 use mj_ilc::dynamics::NominalModel;
-use mj_ilc::{experiment, plant, scenario::Scenario};
-use nalgebra::DVector;
+use mj_ilc::plant::{self, PlantFactory};
+use mj_ilc::{experiment, scenario::Scenario};
+use nalgebra::{DMatrix, DVector};
 
 /// Δ(t_s) = Γ e(t_s), Γ per joint in N·m/rad.
 #[derive(Debug)]
@@ -19,43 +24,52 @@ struct PType {
 }
 
 impl LearningLaw for PType {
-    fn correction(
+    fn update(
         &mut self,
-        r: &Record,
-        s: usize,
+        input: &UpdateInput<'_>,
         _: &mut dyn NominalModel,
-        out: &mut DVector<f64>,
-    ) {
-        for j in 0..out.len() {
-            out[j] = self.gamma[j] * r.e[(j, s)];
+        delta: &mut DMatrix<f64>,
+    ) -> Result<Learned, LearningError> {
+        for s in 0..delta.ncols() {
+            for j in 0..delta.nrows() {
+                delta[(j, s)] = self.gamma[j] * input.record.e[(j, s)];
+            }
         }
+        Ok(Learned::default())
     }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/scenarios/ur5e.json");
     let scenario = Scenario::from_json_file(&path)?;
-    let model = plant::load_arm_model(scenario.plant.model.as_deref(), scenario.dt)?;
-    let nominal = scenario.nominal_model(&model)?;
-    let n = nominal.dof();
-    let gains = scenario.gains.resolve(n)?;
-    let gamma = gains.sigma.component_mul(&gains.eta);
-    let options = LearningOptions {
-        lead_samples: 1,
-        ..LearningOptions::default()
-    };
-    let mut controller = DobIlc::new(
-        nominal,
-        FeedbackLaw::new(FeedbackForm::ModelBased, gains),
-        Feedforward::Learned,
-        Box::new(PType { gamma }),
-        options,
-        scenario.trajectory(n)?,
-        scenario.dt,
+    let arm = plant::load_arm(scenario.plant.model.as_deref(), scenario.dt)?;
+    let plan = scenario.plan(arm.info())?;
+    let n = arm.info().dof();
+    let per_joint = |key: &str, v: &mj_ilc::scenario::PerJoint| v.resolve(key, n);
+    let (sigma, eta) = (
+        per_joint("gains.sigma", &scenario.gains.sigma)?,
+        per_joint("gains.eta", &scenario.gains.eta)?,
     );
-    let mut arm = plant::MujocoPlant::new(model)?;
-    let setup = scenario.setup(n)?;
-    let outcome = experiment::run(&mut arm, &mut controller, &setup, &mut |s, _| {
+    let gamma = DVector::from_iterator(n, sigma.iter().zip(&eta).map(|(s, e)| s * e));
+    let gains = FeedbackGains {
+        kv: per_joint("gains.kv", &scenario.gains.kv)?.into(),
+        kp: per_joint("gains.kp", &scenario.gains.kp)?.into(),
+    };
+    let mut controller = DobIlc::new(DobIlcParts {
+        model: plan.nominal,
+        feedback: FeedbackLaw::new(FeedbackForm::ModelBased, gains),
+        feedforward: Feedforward::Learned,
+        law: Box::new(PType { gamma }),
+        options: LearningOptions {
+            lead_samples: 1,
+            ..LearningOptions::default()
+        },
+        trajectory: plan.trajectory,
+        dt: scenario.dt,
+        limits: None,
+    })?;
+    let mut ur5e = arm.plant(plan.plant)?;
+    let outcome = experiment::run(ur5e.as_mut(), &mut controller, &plan.setup, &mut |s, _| {
         println!("k = {:>2}  RMS error {:.4e} rad", s.k, s.rms_error);
     })?;
     println!("{} joints, status {}", n, outcome.status().as_str());

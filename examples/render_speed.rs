@@ -74,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut renderer = Renderer::with_quality(Arc::clone(&model), width, height, quality)?;
             let setup = t.elapsed();
 
-            let mut data = Data::new(Arc::clone(&model));
+            let mut data = Data::try_new(Arc::clone(&model)).unwrap();
             let mut frame = Frame::new(width, height);
             let mut keep = Vec::new();
             let t = Instant::now();

@@ -8,7 +8,7 @@
 
   Each tip mass carries a tiny rotational inertia (1e-6 kg m^2 about every axis through the mass)
   because MuJoCo rejects a moving body with zero inertia. It adds 2e-6 kg m^2 to M11 and 1e-6 to
-  M12 and M22; tests account for it exactly (see dynamics::ArmParams::tip_inertia).
+  M12 and M22; tests account for it exactly (see dynamics::TwoLinkArm::tip_inertia).
 
   The link geoms are visual only: they have no mass (the explicit <inertial> wins) and no contacts.
   Torque enters through two motor actuators (gear 1, unlimited); the paper's disturbance d(t) enters

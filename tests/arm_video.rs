@@ -19,8 +19,8 @@ use std::sync::{Arc, OnceLock};
 use common::{mj_ilc, read_png, stderr, stdout};
 use mj_ilc::mujoco::{Data, Model, Overlay, Renderer};
 use mj_ilc::plant::BUILTIN_MODEL_XML;
-use mj_ilc::report::motion::{self, MotionOptions, Replay};
 use mj_ilc::report::trace_csv::{read_trace_csv, TraceFile};
+use mj_ilc::report::video::{self as motion, MotionOptions, Replay};
 use mj_ilc::trajectory::Trajectory;
 
 const PANEL: (usize, usize) = (640, 480);
@@ -257,7 +257,10 @@ fn the_first_frame_is_the_arm_rendered_directly_at_q_d0() {
     // q_d(0) of the paper's trajectory, from the library, not from the trace: the arm hanging.
     let q0 = Trajectory::paper().at(0.0).q;
     let direct = |offset: f64, renderer: &mut Renderer| {
-        let (mut arm, mut ghost) = (Data::new(model.clone()), Data::new(model.clone()));
+        let (mut arm, mut ghost) = (
+            Data::try_new(model.clone()).unwrap(),
+            Data::try_new(model.clone()).unwrap(),
+        );
         arm.qpos_mut().copy_from_slice(q0.as_slice());
         arm.qpos_mut()[0] += offset;
         ghost.qpos_mut().copy_from_slice(q0.as_slice());

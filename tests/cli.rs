@@ -4,7 +4,7 @@ mod common;
 
 use common::{mj_ilc, stderr, stdout, summary};
 
-use mj_ilc::plant::{load_arm_model, MujocoPlant};
+use mj_ilc::plant::load_arm;
 use mj_ilc::scenario::ValidScenario;
 
 /// The default run, started from an empty folder (so the built-in model must be used), prints one
@@ -38,15 +38,8 @@ fn default_run_writes_the_documented_summary() {
     assert_eq!(iters.len(), 20);
 
     let scenario = ValidScenario::default();
-    let model = load_arm_model(None, scenario.dt).unwrap();
-    let mut plant = MujocoPlant::new(model.clone()).unwrap();
-    let lib = scenario
-        .run_on(
-            &mut plant,
-            Box::new(scenario.nominal.params()),
-            &mut |_, _| {},
-        )
-        .unwrap();
+    let arm = load_arm(None, scenario.dt).unwrap();
+    let lib = mj_ilc::studies::checked_run::run_outcome(&scenario, &arm, &mut |_, _| {}).unwrap();
     for (j, l) in iters.iter().zip(&lib.iterations) {
         assert_eq!(j["k"], l.k as u64);
         // JSON round-trips f64 exactly (shortest representation), so equality is exact.

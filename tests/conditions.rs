@@ -3,7 +3,7 @@
 //! the point-mass arm, and a dense brute-force sweep with finite differences), the paper column
 //! against section 4, and the conditions' verdicts, JSON shape and option errors. Then the
 //! numerical route for any nominal model: against the closed forms on the paper's arm (over the
-//! torus and along the trajectory, as `ArmParams` and as the rigid-body model of
+//! torus and along the trajectory, as `TwoLinkArm` and as the rigid-body model of
 //! models/two_link.xml), on planar3 (closed-form g_m and l_g, brute force for the rest), on a chain
 //! with a slide joint, on the UR5e (box against trajectory, seed independence), its options, and
 //! the command line on any arm.
@@ -21,12 +21,12 @@ use mj_ilc::analysis::conditions::{
 };
 use mj_ilc::disturbance::Sine;
 use mj_ilc::dynamics::{
-    ArmParams, BodyDescription, ChainDescription, JointDescription, JointKind, NominalModel,
-    RigidBodyModel,
+    BodyDescription, ChainDescription, JointDescription, JointKind, NominalModel, RigidBodyModel,
+    TwoLinkArm,
 };
-use mj_ilc::plant::{chain_description, load_arm_model};
+use mj_ilc::plant::{chain_description, load_arm};
 use mj_ilc::report::conditions::render_text;
-use mj_ilc::scenario::{GainsSpec, Nominal, PerJoint, Scenario};
+use mj_ilc::scenario::{GainsSpec, NominalSpec, PerJoint, Scenario};
 use mj_ilc::trajectory::Trajectory;
 
 /// [`conditions::assess`] of a scenario built here (each valid: a bad one fails validation).
@@ -36,29 +36,29 @@ fn assess(scenario: &Scenario, options: &Options) -> Result<ConditionsReport, Co
 
 /// The paper's scenario and two other point-mass arms, so that no closed form matches by accident
 /// of the paper's numbers.
-fn arms() -> Vec<Nominal> {
+fn arms() -> Vec<NominalSpec> {
     vec![
-        Nominal::default(),
-        Nominal {
+        NominalSpec::default(),
+        NominalSpec {
             m1: 1.3,
             m2: 0.4,
             l1: 0.8,
             l2: 1.1,
             g: 9.81,
-            ..Nominal::default()
+            ..NominalSpec::default()
         },
-        Nominal {
+        NominalSpec {
             m1: 0.2,
             m2: 2.0,
             l1: 1.5,
             l2: 0.3,
             g: 3.7,
-            ..Nominal::default()
+            ..NominalSpec::default()
         },
     ]
 }
 
-fn with_arm(nominal: Nominal) -> Scenario {
+fn with_arm(nominal: NominalSpec) -> Scenario {
     Scenario {
         nominal,
         ..Scenario::default()
@@ -87,14 +87,14 @@ fn torus_max(n: usize, f: impl Fn(Vector2<f64>) -> f64) -> f64 {
 
 /// Central difference of M along joint `j` at `q`; h = 1e-6 rad leaves truncation ~1e-12 and
 /// rounding ~1e-10 kg·m²/rad.
-fn dm_dq(p: &ArmParams, q: Vector2<f64>, j: usize) -> Matrix2<f64> {
+fn dm_dq(p: &TwoLinkArm, q: Vector2<f64>, j: usize) -> Matrix2<f64> {
     let mut e = Vector2::zeros();
     e[j] = 1e-6;
     (p.mass_matrix(&(q + e)) - p.mass_matrix(&(q - e))) / 2e-6
 }
 
 /// Central difference of G, entry (i, j) = ∂G_i/∂q_j, same step and error budget as [`dm_dq`].
-fn dg_dq(p: &ArmParams, q: Vector2<f64>) -> Matrix2<f64> {
+fn dg_dq(p: &TwoLinkArm, q: Vector2<f64>) -> Matrix2<f64> {
     let mut out = Matrix2::zeros();
     for j in 0..2 {
         let mut e = Vector2::zeros();
@@ -627,7 +627,7 @@ const DIFFERENCE_TOLERANCE: f64 = 1e-10;
 /// det M = c(a − c) − b²x², so λmin and λmax both take their extremes at x = 1 (see
 /// `beta1_beta2_are_the_extreme_eigenvalues_of_m`); ∂M/∂q2 = −b sin q2 [[2, 1], [1, 0]] gives
 /// C_m = n² b and l_m = (1 + √2) b; G gives g_m and l_g as in the tests above.
-fn closed_forms(p: &ArmParams) -> [(&'static str, f64, f64); 6] {
+fn closed_forms(p: &TwoLinkArm) -> [(&'static str, f64, f64); 6] {
     let (a, b, c) = (
         (p.m1 + p.m2) * p.l1 * p.l1 + p.m2 * p.l2 * p.l2 + p.inertia[0] + p.inertia[1],
         p.m2 * p.l1 * p.l2,
@@ -744,7 +744,7 @@ fn numerical_route_matches_the_closed_forms_on_the_torus() {
 /// smooth peak by at most ½|f''|h² ~ 1e-9 N·m (1e-10 relative), so 1e-9, and never above it.
 #[test]
 fn numerical_route_along_the_paper_trajectory() {
-    let mut p = ArmParams::PAPER;
+    let mut p = TwoLinkArm::PAPER;
     let path = Trajectory::paper();
     let found = numerical::along_trajectory(&mut p, &path, 4000).unwrap();
     let want = closed_forms(&p);
@@ -786,14 +786,14 @@ fn numerical_route_along_the_paper_trajectory() {
 }
 
 /// The whole numerical assessment of the paper's scenario ([`assess_model`] on
-/// `ArmParams::PAPER`): its box, q_d's range ± 0.1 rad ([−π/2 − 0.1, 0.1] × [−0.1, π/2 + 0.1]),
+/// `TwoLinkArm::PAPER`): its box, q_d's range ± 0.1 rad ([−π/2 − 0.1, 0.1] × [−0.1, π/2 + 0.1]),
 /// holds every extreme of the torus (q2 = 0 and |sin q2| = 1 for M; q1 = −π/2, q2 = 0 for g_m;
 /// q = 0 for l_g), so the box column equals the closed-form route's computed column to the
 /// tolerances above, verdicts included.
 #[test]
 fn assess_model_on_the_paper_scenario_agrees_with_the_closed_form_route() {
     let scenario = Scenario::default().validate().unwrap();
-    let mut p = ArmParams::PAPER;
+    let mut p = TwoLinkArm::PAPER;
     let kinds = [JointKind::Hinge; 2];
     let numerical = assess_model(&scenario, &mut p, &kinds, &Options::default()).unwrap();
     let closed = paper_report();
@@ -836,8 +836,8 @@ fn models(path: &str) -> std::path::PathBuf {
 
 /// The rigid-body model of an MJCF arm, as the controller would hold it.
 fn rigid_body(file: &str) -> RigidBodyModel {
-    let model = load_arm_model(Some(&models(file)), 1e-3).unwrap();
-    RigidBodyModel::new(&chain_description(&model).unwrap()).unwrap()
+    let model = load_arm(Some(&models(file)), 1e-3).unwrap();
+    RigidBodyModel::new(&chain_description(model.model()).unwrap()).unwrap()
 }
 
 /// A second model of the paper's arm: `models/two_link.xml` read by MuJoCo, turned into a chain
@@ -848,7 +848,7 @@ fn rigid_body(file: &str) -> RigidBodyModel {
 #[test]
 fn rigid_body_model_of_two_link_xml_matches_the_closed_forms() {
     let mut model = rigid_body("two_link.xml");
-    let arm = ArmParams::PAPER.with_inertia([1e-6, 1e-6]);
+    let arm = TwoLinkArm::PAPER.with_inertia([1e-6, 1e-6]);
     let found = numerical::over_box(&mut model, &torus(2), 4096, 1).unwrap();
     check_against("two_link.xml torus", values(&found), closed_forms(&arm));
     let along = numerical::along_trajectory(&mut model, &Trajectory::paper(), 4000).unwrap();
@@ -1102,14 +1102,19 @@ fn slide_joint_chain_matches_closed_forms() {
 #[test]
 fn ur5e_box_contains_the_trajectory_and_does_not_depend_on_the_seed() {
     let scenario = Scenario::from_json_file(&models("scenarios/ur5e.json")).unwrap();
-    let plant = load_arm_model(scenario.plant.model.as_deref(), scenario.dt).unwrap();
+    let plant = load_arm(scenario.plant.model.as_deref(), scenario.dt).unwrap();
     let run = |samples: usize, seed: u64| {
         let options = Options {
             samples,
             seed,
             ..Options::default()
         };
-        conditions::assess_for_plant(&scenario, &plant, &options).unwrap()
+        conditions::assess_for_plant(
+            &scenario,
+            mj_ilc::plant::PlantFactory::info(&plant),
+            &options,
+        )
+        .unwrap()
     };
     let report = run(4096, 1);
     assert_eq!(report.route, Route::Numerical);
@@ -1162,7 +1167,7 @@ fn ur5e_box_contains_the_trajectory_and_does_not_depend_on_the_seed() {
 /// largest entry.
 #[test]
 fn per_joint_gains_kv_sigma_refused_eta_accepted() {
-    let mut p = ArmParams::PAPER;
+    let mut p = TwoLinkArm::PAPER;
     let kinds = [JointKind::Hinge; 2];
     let options = Options {
         samples: 64,
@@ -1202,7 +1207,7 @@ fn per_joint_gains_kv_sigma_refused_eta_accepted() {
 /// sample count out of range; and a list of joint kinds that does not fit the model.
 #[test]
 fn numerical_options_are_named() {
-    let mut p = ArmParams::PAPER;
+    let mut p = TwoLinkArm::PAPER;
     let scenario = Scenario::default().validate().unwrap();
     let cases: [(Options, &str); 4] = [
         (

@@ -1,14 +1,14 @@
 //! What d̂ learns, checked against MuJoCo's own physics; and the schedule of that check
-//! (`study::DhatCheck`, `--dhat-check`), which must change nothing but which iterations get a value.
+//! (`checked_run::DhatCheck`, `--dhat-check`), which must change nothing but which iterations get a value.
 
 mod common;
 
 use common::{mj_ilc, stderr, summary};
 use mj_ilc::analysis::MissingTorque;
 use mj_ilc::experiment::{JointSeries, Trace};
-use mj_ilc::plant::{load_arm_model, MujocoPlant};
+use mj_ilc::plant::{load_arm, PlantFactory};
 use mj_ilc::scenario::{PerJoint, ValidScenario};
-use mj_ilc::study::{self, DhatCheck, Study};
+use mj_ilc::studies::checked_run::{self, CheckedRun as Study, DhatCheck};
 use nalgebra::Vector2;
 
 /// On the nominal plant the torque the controller's model misses is exactly G(q) + d(t) (law (16)
@@ -21,17 +21,11 @@ use nalgebra::Vector2;
 #[test]
 fn missing_torque_on_the_nominal_plant_is_gravity_plus_disturbance() {
     let scenario = ValidScenario::default().with(|s| s.iterations = 1).unwrap();
-    let model = load_arm_model(None, scenario.dt).unwrap();
-    let mut plant = MujocoPlant::new(model.clone()).unwrap();
+    let arm = load_arm(None, scenario.dt).unwrap();
     let mut trace = Trace::default();
-    scenario
-        .run_on(
-            &mut plant,
-            Box::new(scenario.nominal.params()),
-            &mut |_, t| trace = t.clone(),
-        )
-        .unwrap();
-    let mut checker = MissingTorque::new(model.clone(), Box::new(scenario.nominal.params()));
+    checked_run::run_outcome(&scenario, &arm, &mut |_, t| trace = t.clone()).unwrap();
+    let inverse = arm.inverse_dynamics().unwrap();
+    let mut checker = MissingTorque::new(inverse, Box::new(scenario.nominal.params()));
     let mut got = JointSeries::default();
     checker.along(&trace, scenario.dt, &mut got);
     let p = scenario.nominal.params();
@@ -52,8 +46,9 @@ fn missing_torque_on_the_nominal_plant_is_gravity_plus_disturbance() {
 #[test]
 fn dhat_error_decreases_every_iteration() {
     let scenario = ValidScenario::default();
-    let model = load_arm_model(None, scenario.dt).unwrap();
-    let result = study::run(&scenario, &model, DhatCheck::Every, &mut |_, _| {}).unwrap();
+    let arm = load_arm(None, scenario.dt).unwrap();
+    let result =
+        checked_run::run_scenario(&scenario, &arm, DhatCheck::Every, &mut |_, _| {}).unwrap();
     let e: Vec<f64> = result.dhat_error.iter().map(|e| e.unwrap()).collect();
     assert_eq!(e.len(), 20);
     assert_eq!(e[0], 1.0);
@@ -72,9 +67,9 @@ fn dhat_error_decreases_every_iteration() {
 /// A run of `scenario` with `check`, and the bits of every sample of every iteration's trace
 /// (q, q̇, τ, d̂).
 fn run_with(scenario: &ValidScenario, check: DhatCheck) -> (Study, Vec<Vec<u64>>) {
-    let model = load_arm_model(scenario.plant.model.as_deref(), scenario.dt).unwrap();
+    let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).unwrap();
     let mut traces = Vec::new();
-    let study = study::run(scenario, &model, check, &mut |_, t| {
+    let study = checked_run::run_scenario(scenario, &arm, check, &mut |_, t| {
         let series = [&t.q, &t.qd, &t.tau, &t.dhat];
         let bits = series
             .iter()

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use proptest::prelude::*;
 
-use mj_ilc::dynamics::ArmParams;
+use mj_ilc::dynamics::TwoLinkArm;
 use mj_ilc::mujoco::Model;
 use mj_ilc::plant::{check_arm_model, MujocoPlant, Plant};
 use mj_ilc::scenario::Scenario;
@@ -95,8 +95,11 @@ proptest! {
         std::fs::write(&p, doc.to_string()).unwrap();
         if let Ok(s) = Scenario::from_json_file(&p) {
             if s.steps() <= 100_000 {
-                let _ = s.setup(2);
-                let _ = s.controller(Box::new(ArmParams::PAPER));
+                let _ = s.plan(mj_ilc::plant::PlantFactory::info(&two_link()));
+                let _ = s.plan_with_model(
+                    mj_ilc::plant::PlantFactory::info(&two_link()),
+                    Box::new(TwoLinkArm::PAPER),
+                );
             }
         }
     }
@@ -197,7 +200,7 @@ proptest! {
                 let n = model.nv();
                 let mut plant = MujocoPlant::new(Arc::new(model)).unwrap();
                 let zero = vec![0.0; n];
-                plant.reset(&zero, &zero);
+                plant.reset(&zero, &zero).unwrap();
                 prop_assert!(plant.step(&zero, &zero).is_ok());
             }
         }
@@ -226,4 +229,9 @@ fn the_mjcf_generator_reaches_the_arm_check() {
         compiled >= 50 && accepted >= 5,
         "compiled {compiled}, accepted {accepted}"
     );
+}
+
+/// The paper's closed-form arm as a plant, without MuJoCo.
+fn two_link() -> mj_ilc::plant::AnalyticArm {
+    mj_ilc::plant::AnalyticArm::two_link(TwoLinkArm::PAPER, 1e-3)
 }

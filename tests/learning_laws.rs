@@ -5,24 +5,18 @@
 //! changes of the code that should not change the physics.
 
 use mj_ilc::experiment::{RunOutcome, Status};
-use mj_ilc::plant::{load_arm_model, MujocoPlant, PlantVariant};
+use mj_ilc::plant::{load_arm, PlantVariant};
 use mj_ilc::scenario::{Law, LawName, Learning};
 use mj_ilc::scenario::{NoiseSpec, Scenario};
+use mj_ilc::studies::checked_run::run_outcome;
 
 fn run_on(scenario: &Scenario, plant: Option<&str>) -> RunOutcome {
     let scenario = &scenario.clone().validate().unwrap();
-    let model = match plant {
+    let arm = match plant {
         Some(name) => PlantVariant::find(name).unwrap().load(scenario.dt).unwrap(),
-        None => load_arm_model(None, scenario.dt).unwrap(),
+        None => load_arm(None, scenario.dt).unwrap(),
     };
-    let mut plant = MujocoPlant::new(model.clone()).unwrap();
-    scenario
-        .run_on(
-            &mut plant,
-            Box::new(scenario.nominal.params()),
-            &mut |_, _| {},
-        )
-        .unwrap()
+    run_outcome(scenario, &arm, &mut |_, _| {}).unwrap()
 }
 
 fn scenario(iterations: usize, learning: Learning) -> Scenario {

@@ -5,27 +5,26 @@
 
 mod common;
 
-use std::sync::Arc;
-
-use mj_ilc::analysis::lifted::{induced_norm, simulate_outputs, IterationMap, LinearLoop, Output};
+use mj_ilc::analysis::lifted::{
+    along_reference, induced_norm, nominal_loop, predict, simulate_outputs, IterationMap, Options,
+};
 use mj_ilc::control::ZeroPhaseLowPass;
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::dynamics::{LtvSystem, Output};
+use mj_ilc::plant::{load_arm, MujocoArm, PlantFactory};
 use mj_ilc::scenario::{PerJoint, Scenario, ValidScenario};
-use mj_ilc::studies::lifted::{analyse, nominal_step_factory, Options};
 
-/// The paper's scenario over `duration` s.
-fn paper(duration: f64) -> (ValidScenario, Arc<Model>) {
+/// The paper's scenario over `duration` s, and its plant.
+fn paper(duration: f64) -> (ValidScenario, MujocoArm) {
     let mut s = Scenario::default();
     s.trajectory.duration = duration;
     let s = s.validate().unwrap();
-    let model = load_arm_model(None, s.dt).unwrap();
-    (s, model)
+    let arm = load_arm(None, s.dt).unwrap();
+    (s, arm)
 }
 
-fn linear(s: &ValidScenario, model: &Arc<Model>) -> LinearLoop {
-    let make = nominal_step_factory(s, model).unwrap();
-    LinearLoop::along_reference(&make, s.steps()).unwrap()
+fn linear(s: &ValidScenario, arm: &MujocoArm) -> LtvSystem {
+    let factory = nominal_loop(s, arm.info()).unwrap();
+    along_reference(&|| factory.make(), s.steps()).unwrap()
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -54,8 +53,8 @@ fn matrix_free_products_equal_a_dense_finite_difference_p() {
     let steps = system.steps();
     assert_eq!(steps, 50);
     let n = system.dof();
-    let make = nominal_step_factory(&s, &model).unwrap();
-    let mut step = make().unwrap();
+    let factory = nominal_loop(&s, model.info()).unwrap();
+    let mut step = factory.make().unwrap();
     let h = 1e-3;
     for output in [Output::error(n), Output::z(&[120.0, 120.0])] {
         let mut worst: f64 = 0.0;
@@ -65,9 +64,9 @@ fn matrix_free_products_equal_a_dense_finite_difference_p() {
             du[col] = 1.0;
             let column = system.apply(&output, &du);
             du[col] = h;
-            let plus = simulate_outputs(&mut step, &output, steps, &du);
+            let plus = simulate_outputs(&mut step, &output, steps, &du).unwrap();
             du[col] = -h;
-            let minus = simulate_outputs(&mut step, &output, steps, &du);
+            let minus = simulate_outputs(&mut step, &output, steps, &du).unwrap();
             for (k, c) in column.iter().enumerate() {
                 let fd = (plus[k] - minus[k]) / (2.0 * h);
                 worst = worst.max((c - fd).abs());
@@ -149,15 +148,14 @@ fn the_linear_map_predicts_a_run_with_q_filter_and_forgetting() {
         high: 10.0,
         tolerance: 0.5,
         points: 2,
-        measure: false,
     };
-    let result = analyse(&s, &model, &options).unwrap();
+    let result = predict(&s, model.info(), &options).unwrap();
     let predicted = &result.leads[0].at_scenario_eta.predicted_rms;
     // Not triangular: ρ is Arnoldi's (with its bound), below 1 as the run's floor requires.
     let at = &result.leads[0].at_scenario_eta;
     assert!(at.rho_bound.is_some_and(|b| b < 1e-3), "{at:?}");
     assert!(at.rho.is_some_and(|r| r < 1.0), "{at:?}");
-    let run = mj_ilc::study::run_outcome(&s, &model, &mut |_, _| {}).unwrap();
+    let run = mj_ilc::studies::checked_run::run_outcome(&s, &model, &mut |_, _| {}).unwrap();
     let measured: Vec<f64> = run.iterations.iter().map(|i| i.rms_error).collect();
     assert_eq!(predicted.len(), measured.len());
     let last = measured.last().unwrap();
@@ -176,7 +174,7 @@ fn the_linear_map_predicts_a_run_with_q_filter_and_forgetting() {
 
 /// Law (17)'s map on the paper's σ = 120 with η on both joints, no forgetting.
 fn paper_map(
-    system: &LinearLoop,
+    system: &LtvSystem,
     lead: usize,
     eta: f64,
     filter: Option<ZeroPhaseLowPass>,
@@ -273,7 +271,7 @@ fn norm_and_spectral_radius_match_the_dense_map() {
 /// lead 1).
 #[test]
 fn arnoldi_gives_the_dense_maps_spectral_radius_where_it_is_usable() {
-    use mj_ilc::control::arnoldi::{spectral_radius, RadiusEstimate};
+    use mj_ilc::analysis::lifted::{spectral_radius, RadiusEstimate};
     let (s, model) = paper(0.3);
     let system = linear(&s, &model);
     let filter = Some(ZeroPhaseLowPass::new(20.0, s.dt));
@@ -333,9 +331,8 @@ fn the_predicted_eta_limits_are_the_measured_ones() {
         high: 1000.0,
         tolerance: 0.01,
         points: 3,
-        measure: false,
     };
-    let result = analyse(&s, &model, &options).unwrap();
+    let result = predict(&s, model.info(), &options).unwrap();
     let (lead0, lead1) = (&result.leads[0], &result.leads[1]);
     let p1 = lead1.eta_max_predicted.unwrap();
     let p0 = lead0.eta_max_predicted.unwrap();
@@ -356,7 +353,7 @@ fn the_predicted_eta_limits_are_the_measured_ones() {
                 c.gains.eta = PerJoint::One(eta);
             })
             .unwrap();
-        mj_ilc::study::run_outcome(&probe, &model, &mut |_, _| {})
+        mj_ilc::studies::checked_run::run_outcome(&probe, &model, &mut |_, _| {})
             .unwrap()
             .status()
     };

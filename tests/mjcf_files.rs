@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::plant::load_arm;
 
 fn mjcf_files() -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -60,7 +60,8 @@ fn every_model_compiles_in_mujoco_compile() {
 #[test]
 fn every_model_passes_the_arm_check() {
     for f in mjcf_files() {
-        let m = load_arm_model(Some(&f), 0.001).unwrap_or_else(|e| panic!("{e}"));
+        let arm = load_arm(Some(&f), 0.001).unwrap_or_else(|e| panic!("{e}"));
+        let m = arm.model();
         assert_eq!(m.load_warning(), None, "{}", f.display());
         assert!(
             m.uses_rk4(),

@@ -4,12 +4,12 @@
 //! The MJCF gives each tip mass a rotational inertia of 1e-6 kg·m² (MuJoCo rejects zero); the
 //! analytic model here carries the same inertia, so the two should agree to rounding.
 
-use mj_ilc::control::Gains;
-use mj_ilc::dynamics::ArmParams;
+use mj_ilc::dynamics::TwoLinkArm;
 use mj_ilc::experiment::{IterationStats, JointSeries, Trace};
 use mj_ilc::mujoco::{Data, Model};
-use mj_ilc::plant::{load_arm_model, AnalyticPlant, MujocoPlant, Plant};
-use mj_ilc::scenario::Scenario;
+use mj_ilc::plant::{load_arm, AnalyticArm, MujocoPlant, Plant, PlantFactory};
+use mj_ilc::scenario::{PerJoint, Scenario, PAPER_GAINS};
+use mj_ilc::studies::checked_run::run_outcome;
 use nalgebra::{Matrix2, Vector2};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -18,8 +18,8 @@ use rand_chacha::ChaCha8Rng;
 const TIP_INERTIA: f64 = 1e-6;
 
 /// The plant's exact physics as an analytic model.
-fn plant_params() -> ArmParams {
-    ArmParams::PAPER.with_inertia([TIP_INERTIA, TIP_INERTIA])
+fn plant_params() -> TwoLinkArm {
+    TwoLinkArm::PAPER.with_inertia([TIP_INERTIA, TIP_INERTIA])
 }
 
 /// The tolerance for model agreement: relative 1e-8. Both sides are exact formulas of the
@@ -43,7 +43,10 @@ fn random_states(n: usize, seed: u64) -> Vec<State> {
 }
 
 fn model() -> std::sync::Arc<Model> {
-    load_arm_model(None, 0.001).expect("built-in model loads")
+    load_arm(None, 0.001)
+        .expect("built-in model loads")
+        .model()
+        .clone()
 }
 
 fn set_state(data: &mut Data, s: &State) {
@@ -77,7 +80,7 @@ fn assert_close_rel(what: &str, got: &[f64], want: &[f64], rel: f64) {
 #[test]
 fn mass_matrix_matches_mj_full_m() {
     let model = model();
-    let mut data = Data::new(model.clone());
+    let mut data = Data::try_new(model.clone()).unwrap();
     let p = plant_params();
     for s in random_states(200, 1) {
         set_state(&mut data, &s);
@@ -91,14 +94,14 @@ fn mass_matrix_matches_mj_full_m() {
 #[test]
 fn mass_matrix_check_sees_the_tip_inertia() {
     let model = model();
-    let mut data = Data::new(model.clone());
+    let mut data = Data::try_new(model.clone()).unwrap();
     let s = State {
         q: Vector2::new(0.3, 2.9),
         qd: Vector2::zeros(),
     };
     set_state(&mut data, &s);
     let mj = mujoco_mass_matrix(&data);
-    let without = ArmParams::PAPER.mass_matrix(&s.q);
+    let without = TwoLinkArm::PAPER.mass_matrix(&s.q);
     let rel = (mj - without).norm() / without.norm();
     assert!(
         rel > REL,
@@ -109,7 +112,7 @@ fn mass_matrix_check_sees_the_tip_inertia() {
 #[test]
 fn bias_force_is_coriolis_plus_gravity() {
     let model = model();
-    let mut data = Data::new(model.clone());
+    let mut data = Data::try_new(model.clone()).unwrap();
     let p = plant_params();
     for s in random_states(200, 2) {
         set_state(&mut data, &s);
@@ -126,7 +129,7 @@ fn bias_force_is_coriolis_plus_gravity() {
 #[test]
 fn coriolis_is_half_the_velocity_jacobian_of_mujoco_bias() {
     let model = model();
-    let mut data = Data::new(model.clone());
+    let mut data = Data::try_new(model.clone()).unwrap();
     let p = plant_params();
     let h = 1e-3;
     for s in random_states(100, 3) {
@@ -162,23 +165,17 @@ fn qacc_follows_equation_1() {
     for s in random_states(200, 5) {
         let tau = Vector2::new(rng.gen_range(-200.0..200.0), rng.gen_range(-200.0..200.0));
         let d = Vector2::new(rng.gen_range(-150.0..150.0), rng.gen_range(-150.0..150.0));
-        plant.reset(s.q.as_slice(), s.qd.as_slice());
+        plant.reset(s.q.as_slice(), s.qd.as_slice()).unwrap();
         let got = plant.forward_acceleration(tau.as_slice(), d.as_slice());
         let want = p.forward_dynamics(&s.q, &s.qd, &tau, &d).unwrap();
         assert_close_rel("qacc", got, want.as_slice(), REL);
     }
 }
 
-fn run_all(plant: &mut dyn Plant, scenario: &Scenario) -> (Vec<IterationStats>, Vec<JointSeries>) {
+fn run_all(arm: &dyn PlantFactory, scenario: &Scenario) -> (Vec<IterationStats>, Vec<JointSeries>) {
     let scenario = &scenario.clone().validate().unwrap();
     let mut traces = Vec::new();
-    let out = scenario
-        .run_on(
-            plant,
-            Box::new(scenario.nominal.params()),
-            &mut |_s, t: &Trace| traces.push(t.q.clone()),
-        )
-        .unwrap();
+    let out = run_outcome(scenario, arm, &mut |_s, t: &Trace| traces.push(t.q.clone())).unwrap();
     assert!(out.divergence.is_none(), "{:?}", out.divergence);
     (out.iterations, traces)
 }
@@ -196,11 +193,10 @@ fn run_all(plant: &mut dyn Plant, scenario: &Scenario) -> (Vec<IterationStats>, 
 #[test]
 fn mujoco_and_analytic_plants_agree_over_the_paper_run() {
     let scenario = Scenario::default();
-    let model = model();
-    let mut mj = MujocoPlant::new(model.clone()).unwrap();
-    let mut an = AnalyticPlant::new(Box::new(plant_params()), scenario.dt);
-    let (mj_stats, mj_q) = run_all(&mut mj, &scenario);
-    let (an_stats, an_q) = run_all(&mut an, &scenario);
+    let mj = load_arm(None, scenario.dt).unwrap();
+    let an = AnalyticArm::two_link(plant_params(), scenario.dt);
+    let (mj_stats, mj_q) = run_all(&mj, &scenario);
+    let (an_stats, an_q) = run_all(&an, &scenario);
     assert_eq!(mj_stats.len(), 20);
     let mut worst_q = 0.0f64;
     for (a, b) in mj_q.iter().zip(&an_q) {
@@ -244,15 +240,14 @@ fn plant_agreement_check_detects_a_small_mismatch() {
         iterations: 2,
         ..Scenario::default()
     };
-    let model = model();
-    let mut mj = MujocoPlant::new(model.clone()).unwrap();
-    let wrong = ArmParams {
+    let mj = load_arm(None, scenario.dt).unwrap();
+    let wrong = TwoLinkArm {
         g: 9.80,
         ..plant_params()
     };
-    let mut an = AnalyticPlant::new(Box::new(wrong), scenario.dt);
-    let (a, _) = run_all(&mut mj, &scenario);
-    let (b, _) = run_all(&mut an, &scenario);
+    let an = AnalyticArm::two_link(wrong, scenario.dt);
+    let (a, _) = run_all(&mj, &scenario);
+    let (b, _) = run_all(&an, &scenario);
     let rel = (a[1].rms_error - b[1].rms_error).abs() / b[1].rms_error;
     assert!(
         rel > 1e-8,
@@ -263,6 +258,7 @@ fn plant_agreement_check_detects_a_small_mismatch() {
 /// The gains used above are the paper's, so the agreement covers the paper run itself.
 #[test]
 fn default_scenario_uses_the_paper_gains() {
-    let g = Scenario::default().gains.resolve(2).unwrap();
-    assert_eq!(g, Gains::paper(2));
+    let g = Scenario::default().gains;
+    assert_eq!([g.kv, g.kp, g.sigma, g.eta], PAPER_GAINS.map(PerJoint::One));
+    assert_eq!(PAPER_GAINS, [150.0, 18000.0, 120.0, 3.0]);
 }

@@ -6,13 +6,12 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use mj_ilc::dynamics::{ChainDescription, NominalModel, RigidBodyModel};
 use mj_ilc::experiment::{JointSeries, RunOutcome, Status};
-use mj_ilc::plant::{chain_description, load_arm_model, AnalyticPlant, MujocoPlant, Plant};
+use mj_ilc::plant::{chain_description, load_arm, AnalyticArm, AnalyticPlant, Plant, PlantFactory};
 use mj_ilc::scenario::ValidScenario;
-use mj_ilc::study;
+use mj_ilc::studies::checked_run;
 use nalgebra::DVector;
 
 fn models(rel: &str) -> PathBuf {
@@ -26,8 +25,8 @@ fn scenario(name: &str) -> ValidScenario {
 }
 
 fn run(s: &ValidScenario) -> RunOutcome {
-    let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
-    study::run_outcome(s, &model, &mut |_, _| {}).unwrap()
+    let model = load_arm(s.plant.model.as_deref(), s.dt).unwrap();
+    checked_run::run_outcome(s, &model, &mut |_, _| {}).unwrap()
 }
 
 /// Each arm's scenario converges over its 20 iterations, on the mismatched plant (a payload the
@@ -70,22 +69,14 @@ fn arm_scenarios_converge() {
 #[test]
 fn analytic_rigid_body_plant_is_the_mujoco_plant() {
     let s = scenario("ur5e_exact").with(|s| s.iterations = 2).unwrap();
-    let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
-    let chain = chain_description(&model).unwrap();
+    let arm = load_arm(s.plant.model.as_deref(), s.dt).unwrap();
+    let chain = arm.info().chain.clone().unwrap();
+    let analytic = AnalyticArm::from_chain(chain, "ur5e (analytic)", s.dt).unwrap();
     let mut traces: Vec<Vec<JointSeries>> = Vec::new();
-    let plants: [Box<dyn Plant>; 2] = [
-        Box::new(MujocoPlant::new(Arc::clone(&model)).unwrap()),
-        Box::new(AnalyticPlant::new(
-            Box::new(RigidBodyModel::new(&chain).unwrap()),
-            s.dt,
-        )),
-    ];
-    for mut plant in plants {
+    let arms: [&dyn PlantFactory; 2] = [&arm, &analytic];
+    for arm in arms {
         let mut qs = Vec::new();
-        let nominal = s.nominal_model(&model).unwrap();
-        let o = s
-            .run_on(plant.as_mut(), nominal, &mut |_, t| qs.push(t.q.clone()))
-            .unwrap();
+        let o = checked_run::run_outcome(&s, arm, &mut |_, t| qs.push(t.q.clone())).unwrap();
         assert!(o.divergence.is_none());
         traces.push(qs);
     }
@@ -108,13 +99,13 @@ fn analytic_rigid_body_plant_is_the_mujoco_plant() {
 fn free_swing_conserves_energy() {
     for arm in ["arms/planar3.xml", "arms/ur5e.xml"] {
         let drift = |h: f64| {
-            let model = load_arm_model(Some(&models(arm)), h).unwrap();
-            let chain = chain_description(&model).unwrap();
+            let loaded = load_arm(Some(&models(arm)), h).unwrap();
+            let chain = loaded.info().chain.clone().unwrap();
             let mut energy_model = RigidBodyModel::new(&chain).unwrap();
             let n = energy_model.dof();
             let mut plant = AnalyticPlant::new(Box::new(RigidBodyModel::new(&chain).unwrap()), h);
             let q0: Vec<f64> = (0..n).map(|j| 0.9 - 0.3 * j as f64).collect();
-            plant.reset(&q0, &vec![0.0; n]);
+            plant.reset(&q0, &vec![0.0; n]).unwrap();
             let zero = vec![0.0; n];
             let mut energy = |plant: &AnalyticPlant| {
                 let (q, qd) = plant.state();

@@ -4,12 +4,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use std::sync::Arc;
-
-use mj_ilc::dynamics::{NominalModel, RigidBodyModel};
+use mj_ilc::dynamics::{NominalModel, RigidBodyModel, TwoLinkArm};
 use mj_ilc::experiment;
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::{load_arm_model, AnalyticPlant, MujocoPlant, Plant};
+use mj_ilc::plant::{
+    load_arm, load_arm_xml, AnalyticArm, AnalyticPlant, ArmInfo, MujocoPlant, Plant, PlantFactory,
+};
 use mj_ilc::scenario::{DisturbanceSpec, Scenario, TrajectorySpec};
 
 struct Counting;
@@ -60,7 +59,12 @@ fn seven_joint_xml() -> String {
     )
 }
 
-fn allocations_for(plant: &mut dyn Plant, duration: f64, iterations: usize) -> usize {
+fn allocations_for(
+    arm: &ArmInfo,
+    plant: &mut dyn Plant,
+    duration: f64,
+    iterations: usize,
+) -> usize {
     let s = Scenario {
         trajectory: TrajectorySpec {
             duration,
@@ -69,16 +73,20 @@ fn allocations_for(plant: &mut dyn Plant, duration: f64, iterations: usize) -> u
         iterations,
         ..Scenario::default()
     };
-    allocations_of(&s, plant, Box::new(s.nominal.params()))
+    allocations_of(&s, arm, plant, Box::new(s.nominal.params()))
 }
 
-fn allocations_of(s: &Scenario, plant: &mut dyn Plant, nominal: Box<dyn NominalModel>) -> usize {
+fn allocations_of(
+    s: &Scenario,
+    arm: &ArmInfo,
+    plant: &mut dyn Plant,
+    nominal: Box<dyn NominalModel>,
+) -> usize {
     let s = s.clone().validate().unwrap();
     // The pieces are built before counting: what is counted is the loop.
-    let mut controller = s.controller(nominal).unwrap();
-    let setup = s.setup(plant.dof()).unwrap();
+    let mut plan = s.plan_with_model(arm, nominal).unwrap();
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let out = experiment::run(plant, &mut controller, &setup, &mut |_, _| {}).unwrap();
+    let out = experiment::run(plant, &mut plan.controller, &plan.setup, &mut |_, _| {}).unwrap();
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert!(out.divergence.is_none());
     after - before
@@ -89,25 +97,26 @@ fn allocations_of(s: &Scenario, plant: &mut dyn Plant, nominal: Box<dyn NominalM
 /// (Tests in this binary run on separate threads, so only one test lives here.)
 #[test]
 fn loop_does_not_allocate_per_step_or_per_iteration() {
-    let model = load_arm_model(None, 0.001).unwrap();
-    let mut mj = MujocoPlant::new(model.clone()).unwrap();
-    let short = allocations_for(&mut mj, 1.0, 2);
-    let long = allocations_for(&mut mj, 4.0, 5);
+    let arm = load_arm(None, 0.001).unwrap();
+    let mut mj = MujocoPlant::new(arm.model().clone()).unwrap();
+    let short = allocations_for(arm.info(), &mut mj, 1.0, 2);
+    let long = allocations_for(arm.info(), &mut mj, 4.0, 5);
     assert_eq!(
         short, long,
         "allocations: {short} for 2×1000 steps, {long} for 5×4000 steps"
     );
-    let mut an = AnalyticPlant::new(Box::new(mj_ilc::dynamics::ArmParams::PAPER), 0.001);
+    let analytic = AnalyticArm::two_link(TwoLinkArm::PAPER, 0.001);
+    let mut an = AnalyticPlant::new(Box::new(TwoLinkArm::PAPER), 0.001);
     assert_eq!(
-        allocations_for(&mut an, 1.0, 2),
-        allocations_for(&mut an, 4.0, 5)
+        allocations_for(analytic.info(), &mut an, 1.0, 2),
+        allocations_for(analytic.info(), &mut an, 4.0, 5)
     );
 
     // Seven joints, MuJoCo plant and rigid-body nominal model: the loop itself allocates once
     // per run whatever its length (its trace and workspace), and the per-joint figures of up
     // to 8 joints are held inline.
-    let model = Arc::new(Model::from_xml_str("seven.xml", &seven_joint_xml()).unwrap());
-    let mut seven = MujocoPlant::new(model.clone()).unwrap();
+    let arm7 = load_arm_xml("seven.xml", &seven_joint_xml(), "seven", 0.001).unwrap();
+    let mut seven = MujocoPlant::new(arm7.model().clone()).unwrap();
     let run = |duration: f64, iterations: usize, plant: &mut dyn Plant| {
         let s = Scenario {
             trajectory: TrajectorySpec {
@@ -122,14 +131,15 @@ fn loop_does_not_allocate_per_step_or_per_iteration() {
             },
             ..Scenario::default()
         };
-        let nominal = s.nominal_model(&model).unwrap();
+        let chain = arm7.info().chain.clone().unwrap();
+        let nominal: Box<dyn NominalModel> = Box::new(RigidBodyModel::new(&chain).unwrap());
         assert_eq!(nominal.dof(), 7);
-        allocations_of(&s, plant, nominal)
+        allocations_of(&s, arm7.info(), plant, nominal)
     };
     let short = run(1.0, 2, &mut seven);
     let long = run(4.0, 5, &mut seven);
     assert_eq!(short, long, "7 joints: {short} vs {long} allocations");
-    let chain = mj_ilc::plant::chain_description(&model).unwrap();
+    let chain = arm7.info().chain.clone().unwrap();
     let mut an7 = AnalyticPlant::new(Box::new(RigidBodyModel::new(&chain).unwrap()), 0.001);
     assert_eq!(run(1.0, 2, &mut an7), run(4.0, 5, &mut an7));
 }

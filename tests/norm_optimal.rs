@@ -4,23 +4,17 @@
 //! only cover changes of the code that should not change the physics.
 
 use mj_ilc::experiment::RunOutcome;
-use mj_ilc::plant::{load_arm_model, MujocoPlant, PlantVariant, PLANTS};
+use mj_ilc::plant::{load_arm, PlantVariant, PLANTS};
 use mj_ilc::scenario::{Law, Learning, NormOptimalSpec, PerJoint, Scenario};
+use mj_ilc::studies::checked_run::run_outcome;
 
 fn run_on(scenario: &Scenario, plant: Option<&str>) -> Vec<f64> {
     let scenario = &scenario.clone().validate().unwrap();
-    let model = match plant {
+    let arm = match plant {
         Some(name) => PlantVariant::find(name).unwrap().load(scenario.dt).unwrap(),
-        None => load_arm_model(None, scenario.dt).unwrap(),
+        None => load_arm(None, scenario.dt).unwrap(),
     };
-    let mut plant = MujocoPlant::new(model).unwrap();
-    let o: RunOutcome = scenario
-        .run_on(
-            &mut plant,
-            Box::new(scenario.nominal.params()),
-            &mut |_, _| {},
-        )
-        .unwrap();
+    let o: RunOutcome = run_outcome(scenario, &arm, &mut |_, _| {}).unwrap();
     o.iterations.iter().map(|s| s.rms_error).collect()
 }
 
@@ -155,10 +149,14 @@ fn bad_weights_and_options_are_refused_by_key() {
     )
     .validate()
     .unwrap();
+    let arm = mj_ilc::plant::AnalyticArm::two_link(mj_ilc::dynamics::TwoLinkArm::PAPER, three.dt);
     let e = three
-        .controller(Box::new(three.nominal.params()))
+        .plan(mj_ilc::plant::PlantFactory::info(&arm))
         .unwrap_err();
-    assert_eq!(e.key, "learning.norm_optimal.r");
+    assert!(
+        matches!(&e, mj_ilc::scenario::BuildError::Value(v) if v.key == "learning.norm_optimal.r"),
+        "{e}"
+    );
     for (key, change) in [
         (
             "learning.lead_samples",
@@ -194,25 +192,24 @@ fn bad_weights_and_options_are_refused_by_key() {
 /// the diagonal blocks of the two lifted maps) of each plant whose difference the rigid-body
 /// model can carry (`nominal.model` = the plant's MJCF, compiled by MuJoCo into a chain).
 fn one_step_rate(plant: &str) -> f64 {
-    use mj_ilc::analysis::lifted::{inverse_step_rates, LinearLoop, NominalStep};
-    use mj_ilc::control::{FeedbackForm, FeedbackLaw, Gains};
+    use mj_ilc::analysis::lifted::{along_reference, inverse_step_rates};
+    use mj_ilc::control::{ClosedLoopStep, FeedbackForm, FeedbackGains, FeedbackLaw};
+    use mj_ilc::dynamics::{NominalModel, RigidBodyModel};
     use mj_ilc::trajectory::Trajectory;
     let s = Scenario::default().validate().unwrap();
-    let model = load_arm_model(None, s.dt).unwrap();
     let path = format!("{}/models/plants/{plant}.xml", env!("CARGO_MANIFEST_DIR"));
-    let as_plant = s.with(|c| c.nominal.model = Some(path.into())).unwrap();
+    let chain = mj_ilc::plant::read_chain_file(std::path::Path::new(&path)).unwrap();
     let make = |plant_model: bool| {
-        let (s, as_plant, model) = (&s, &as_plant, &model);
+        let (s, chain) = (&s, &chain);
         move || {
-            let nominal = s.nominal_model(model).unwrap();
-            let plant = if plant_model {
-                as_plant.nominal_model(model).unwrap()
+            let plant: Box<dyn NominalModel> = if plant_model {
+                Box::new(RigidBodyModel::new(chain).unwrap())
             } else {
-                s.nominal_model(model).unwrap()
+                Box::new(s.nominal.params())
             };
-            Ok(NominalStep::new(
-                FeedbackLaw::new(FeedbackForm::ModelBased, Gains::paper(2)),
-                nominal,
+            Ok(ClosedLoopStep::new(
+                FeedbackLaw::new(FeedbackForm::ModelBased, FeedbackGains::paper(2)),
+                Box::new(s.nominal.params()),
                 plant,
                 Trajectory::paper(),
                 s.dt,
@@ -220,8 +217,8 @@ fn one_step_rate(plant: &str) -> f64 {
         }
     };
     let steps = s.steps();
-    let on_model = LinearLoop::along_reference(&make(false), steps).unwrap();
-    let on_plant = LinearLoop::along_reference(&make(true), steps).unwrap();
+    let on_model = along_reference(&make(false), steps).unwrap();
+    let on_plant = along_reference(&make(true), steps).unwrap();
     inverse_step_rates(&on_model, &on_plant)
         .into_iter()
         .map(|r| r.unwrap())
@@ -235,9 +232,9 @@ fn acceleration_from_rest(plant: Option<&str>, extra: f64) -> Vec<f64> {
     let dt = Scenario::default().dt;
     let model = match plant {
         Some(name) => PlantVariant::find(name).unwrap().load(dt).unwrap(),
-        None => load_arm_model(None, dt).unwrap(),
+        None => load_arm(None, dt).unwrap(),
     };
-    let mut data = Data::new(model);
+    let mut data = Data::try_new(model.model().clone()).unwrap();
     data.qpos_mut().copy_from_slice(&[-1.5, 0.0]);
     data.qacc_mut().fill(0.0);
     data.inverse();
@@ -337,8 +334,8 @@ fn the_one_step_mismatch_predicts_where_the_newton_step_diverges() {
 /// - on the built-in arm under `wrong_nominal.json`'s model, within 1 %.
 #[test]
 fn the_lifted_prediction_of_the_run_is_the_measured_one() {
-    use mj_ilc::studies::lifted::{predict_norm_optimal, NewtonPrediction};
-    let predict = |file: &str, iterations: usize, spec: NormOptimalSpec| -> NewtonPrediction {
+    use mj_ilc::studies::lifted::{predict_norm_optimal, NormOptimalRun};
+    let predict = |file: &str, iterations: usize, spec: NormOptimalSpec| -> NormOptimalRun {
         let path = format!("{}/models/scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
         let s = Scenario::from_json_file(std::path::Path::new(&path))
             .unwrap()
@@ -350,24 +347,27 @@ fn the_lifted_prediction_of_the_run_is_the_measured_one() {
                 };
             })
             .unwrap();
-        let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
+        let model = load_arm(s.plant.model.as_deref(), s.dt).unwrap();
         let p = predict_norm_optimal(&s, &model, true).unwrap();
-        assert!(p.plant_differs, "{file}");
+        assert!(p.prediction.plant_differs, "{file}");
         let measured = p.measured_rms.as_ref().unwrap();
-        assert_eq!(p.predicted_rms[0], measured[0], "k = 1 is the measured one");
+        assert_eq!(
+            p.prediction.predicted_rms[0], measured[0],
+            "k = 1 is the measured one"
+        );
         p
     };
-    let agrees = |p: &NewtonPrediction, tolerance: f64| {
+    let agrees = |p: &NormOptimalRun, tolerance: f64| {
         let measured = p.measured_rms.as_ref().unwrap();
         for k in 3..=measured.len() {
-            let (a, b) = (p.predicted_rms[k - 1], measured[k - 1]);
+            let (a, b) = (p.prediction.predicted_rms[k - 1], measured[k - 1]);
             assert!(
                 (a / b - 1.0).abs() <= tolerance,
                 "k = {k}: predicted {a:e}, measured {b:e}"
             );
         }
     };
-    let grows = |p: &NewtonPrediction| {
+    let grows = |p: &NormOptimalRun| {
         let m = p.measured_rms.as_ref().unwrap();
         m.windows(2).skip(2).all(|w| w[1] > w[0]) && m[m.len() - 1] > 2.0 * m[2]
     };
@@ -376,18 +376,18 @@ fn the_lifted_prediction_of_the_run_is_the_measured_one() {
         ..NormOptimalSpec::default()
     };
     let p = predict("distributed.json", 8, plain.clone());
-    assert!(p.one_step_rate > 1.0 && grows(&p), "{p:?}");
-    assert_eq!(p.switched_after, None);
+    assert!(p.prediction.one_step_rate > 1.0 && grows(&p), "{p:?}");
+    assert_eq!(p.prediction.switched_after, None);
     agrees(&p, 0.01);
     let p = predict("distributed.json", 8, NormOptimalSpec::default());
-    assert_eq!(p.switched_after, Some(3), "{p:?}");
+    assert_eq!(p.prediction.switched_after, Some(3), "{p:?}");
     assert!(
         falls_every_iteration(p.measured_rms.as_ref().unwrap()),
         "{p:?}"
     );
     agrees(&p, 0.01);
     let p = predict("ur5e.json", 5, plain);
-    assert!(p.one_step_rate < 1.0 && grows(&p), "{p:?}");
+    assert!(p.prediction.one_step_rate < 1.0 && grows(&p), "{p:?}");
     agrees(&p, 0.03);
     // The built-in arm under a closed-form model with other masses (and an initial offset, so
     // the error has a floor, 1.58e-4 rad): the plant side is the arm's own chain, not the

@@ -8,10 +8,10 @@
 mod golden;
 
 use golden::Golden;
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::plant::load_arm;
 use mj_ilc::scenario::Law;
 use mj_ilc::scenario::Scenario;
-use mj_ilc::study::{self, DhatCheck};
+use mj_ilc::studies::checked_run::{self, DhatCheck};
 
 fn assert_same_bits(what: &str, k: usize, got: f64, want: f64) {
     assert_eq!(
@@ -23,8 +23,9 @@ fn assert_same_bits(what: &str, k: usize, got: f64, want: f64) {
 
 fn check(scenario: &Scenario, golden: &Golden) {
     let scenario = &scenario.clone().validate().unwrap();
-    let model = load_arm_model(scenario.plant.model.as_deref(), scenario.dt).unwrap();
-    let result = study::run(scenario, &model, DhatCheck::Every, &mut |_, _| {}).unwrap();
+    let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).unwrap();
+    let result =
+        checked_run::run_scenario(scenario, &arm, DhatCheck::Every, &mut |_, _| {}).unwrap();
     let its = &result.outcome.iterations;
     assert_eq!(its.len(), golden.rms_error.len());
     for (i, s) in its.iter().enumerate() {

@@ -1,7 +1,8 @@
 //! The paper's run (section 4) on the MuJoCo arm: does the learning law converge as claimed?
 
-use mj_ilc::plant::{load_arm_model, MujocoPlant};
+use mj_ilc::plant::load_arm;
 use mj_ilc::scenario::ValidScenario;
+use mj_ilc::studies::checked_run::run_outcome;
 
 /// Over the paper's 20 iterations the RMS tracking error must fall at every iteration (the
 /// theorem's ΔV_k ≤ 0 makes the error energy non-increasing) and end below a third of where it
@@ -10,15 +11,8 @@ use mj_ilc::scenario::ValidScenario;
 #[test]
 fn paper_run_converges() {
     let scenario = ValidScenario::default();
-    let model = load_arm_model(None, scenario.dt).unwrap();
-    let mut plant = MujocoPlant::new(model.clone()).unwrap();
-    let out = scenario
-        .run_on(
-            &mut plant,
-            Box::new(scenario.nominal.params()),
-            &mut |_, _| {},
-        )
-        .unwrap();
+    let arm = load_arm(None, scenario.dt).unwrap();
+    let out = run_outcome(&scenario, &arm, &mut |_, _| {}).unwrap();
     assert!(out.divergence.is_none(), "{:?}", out.divergence);
     let rms: Vec<f64> = out.iterations.iter().map(|s| s.rms_error).collect();
     assert_eq!(rms.len(), 20);
@@ -46,17 +40,11 @@ fn paper_run_converges() {
 /// error must be several times larger with it (measured ratio ~10).
 #[test]
 fn disturbance_dominates_the_first_iteration() {
-    let model = load_arm_model(None, 0.001).unwrap();
-    let mut plant = MujocoPlant::new(model.clone()).unwrap();
+    let arm = load_arm(None, 0.001).unwrap();
     let one = ValidScenario::default().with(|s| s.iterations = 1).unwrap();
     let quiet = one.with(|s| s.disturbance.scale = 0.0).unwrap();
-    let with_d = one
-        .run_on(&mut plant, Box::new(one.nominal.params()), &mut |_, _| {})
-        .unwrap()
-        .iterations[0]
-        .rms_error;
-    let without = quiet
-        .run_on(&mut plant, Box::new(quiet.nominal.params()), &mut |_, _| {})
+    let with_d = run_outcome(&one, &arm, &mut |_, _| {}).unwrap().iterations[0].rms_error;
+    let without = run_outcome(&quiet, &arm, &mut |_, _| {})
         .unwrap()
         .iterations[0]
         .rms_error;

@@ -3,20 +3,25 @@
 //! plant's without a word; and a controller of another n than the plant was a panic. Both are
 //! now typed errors from `experiment::run`, before anything runs.
 
-use mj_ilc::dynamics::ArmParams;
+use mj_ilc::dynamics::TwoLinkArm;
 use mj_ilc::experiment::{self, SetupError};
-use mj_ilc::plant::AnalyticPlant;
+use mj_ilc::plant::{AnalyticArm, AnalyticPlant, PlantFactory};
 use mj_ilc::scenario::ValidScenario;
 
 #[test]
 fn plant_step_other_than_the_control_period_is_refused() {
     let scenario = ValidScenario::default();
-    let mut plant = AnalyticPlant::new(Box::new(ArmParams::PAPER), 2.0 * scenario.dt);
-    let mut controller = scenario.controller(Box::new(ArmParams::PAPER)).unwrap();
-    let setup = scenario.setup(2).unwrap();
+    let mut plant = AnalyticPlant::new(Box::new(TwoLinkArm::PAPER), 2.0 * scenario.dt);
+    let arm = AnalyticArm::two_link(TwoLinkArm::PAPER, scenario.dt);
+    let mut plan = scenario.plan(arm.info()).unwrap();
     let mut ran = false;
-    let e =
-        experiment::run(&mut plant, &mut controller, &setup, &mut |_, _| ran = true).unwrap_err();
+    let e = experiment::run(
+        &mut plant,
+        &mut plan.controller,
+        &plan.setup,
+        &mut |_, _| ran = true,
+    )
+    .unwrap_err();
     assert_eq!(
         e,
         SetupError::StepMismatch {
@@ -30,25 +35,29 @@ fn plant_step_other_than_the_control_period_is_refused() {
 #[test]
 fn controller_of_other_joints_is_refused() {
     let scenario = ValidScenario::default();
-    let mut plant = AnalyticPlant::new(Box::new(ArmParams::PAPER), scenario.dt);
+    let mut plant = AnalyticPlant::new(Box::new(TwoLinkArm::PAPER), scenario.dt);
     let three = scenario
         .with(|s| {
             s.trajectory.start = Some(vec![0.0; 3]);
             s.trajectory.travel = Some(vec![1.0; 3]);
         })
         .unwrap();
-    let chain = mj_ilc::plant::chain_description(
-        &mj_ilc::plant::load_arm_model(
-            Some(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/arms/planar3.xml")),
-            scenario.dt,
-        )
-        .unwrap(),
+    let planar3 = mj_ilc::plant::load_arm(
+        Some(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/arms/planar3.xml")),
+        scenario.dt,
     )
     .unwrap();
-    let nominal = mj_ilc::dynamics::RigidBodyModel::new(&chain).unwrap();
-    let mut controller = three.controller(Box::new(nominal)).unwrap();
-    let setup = scenario.setup(2).unwrap();
-    let e = experiment::run(&mut plant, &mut controller, &setup, &mut |_, _| {}).unwrap_err();
+    let mut three_joints = three.plan(planar3.info()).unwrap();
+    let two = scenario
+        .plan(AnalyticArm::two_link(TwoLinkArm::PAPER, scenario.dt).info())
+        .unwrap();
+    let e = experiment::run(
+        &mut plant,
+        &mut three_joints.controller,
+        &two.setup,
+        &mut |_, _| {},
+    )
+    .unwrap_err();
     assert_eq!(
         e,
         SetupError::JointMismatch {

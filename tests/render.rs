@@ -60,7 +60,7 @@ fn two_link_scene(test: &str) -> Option<(Renderer, Camera, Data)> {
     let camera = Framing::default()
         .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
         .unwrap();
-    let data = Data::new(Arc::clone(&m));
+    let data = Data::try_new(Arc::clone(&m)).unwrap();
     Some((r, camera, data))
 }
 
@@ -241,7 +241,7 @@ fn a_six_joint_arm_renders() {
     let camera = framing
         .camera(&m, [home, stretched], WIDTH, HEIGHT)
         .unwrap();
-    let mut data = Data::new(Arc::clone(&m));
+    let mut data = Data::try_new(Arc::clone(&m)).unwrap();
     let mut frames = Vec::new();
     for q in [home, stretched] {
         at(&mut data, &q);
@@ -268,12 +268,12 @@ fn renderers_on_one_thread_keep_to_their_own_context() {
     let camera_a = Framing::default()
         .camera(&two_link, [HANGING], WIDTH, HEIGHT)
         .unwrap();
-    let mut data_a = Data::new(Arc::clone(&two_link));
+    let mut data_a = Data::try_new(Arc::clone(&two_link)).unwrap();
     at(&mut data_a, &HANGING);
     let first = a.render(&mut data_a, &camera_a).unwrap();
 
     let mut b = Renderer::new(Arc::clone(&ur5e), 320, 240).unwrap();
-    let mut data_b = Data::new(Arc::clone(&ur5e));
+    let mut data_b = Data::try_new(Arc::clone(&ur5e)).unwrap();
     data_b.forward();
     let camera_b = Camera::model_default(&ur5e);
     let small = b.render(&mut data_b, &camera_b).unwrap();
@@ -292,7 +292,7 @@ fn renderers_on_one_thread_keep_to_their_own_context() {
 
     // A state of another model (even of the same file) is refused, not drawn.
     let other = model("two_link.xml");
-    let mut foreign = Data::new(other);
+    let mut foreign = Data::try_new(other).unwrap();
     assert_eq!(
         a.render(&mut foreign, &camera_a).unwrap_err(),
         RenderError::ForeignData
@@ -313,7 +313,7 @@ fn a_renderer_on_another_thread_draws_the_same_frame() {
         .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
         .unwrap();
     let draw = move |r: &mut Renderer| {
-        let mut data = Data::new(Arc::clone(r.model()));
+        let mut data = Data::try_new(Arc::clone(r.model())).unwrap();
         at(&mut data, &[-0.3, 0.8]);
         r.render(&mut data, &camera).unwrap()
     };
@@ -379,7 +379,7 @@ fn the_fast_quality_draws_the_same_arm() {
     let camera = Framing::default()
         .camera(&m, [HANGING, STRETCHED], WIDTH, HEIGHT)
         .unwrap();
-    let mut data = Data::new(Arc::clone(&m));
+    let mut data = Data::try_new(Arc::clone(&m)).unwrap();
     at(&mut data, &STRETCHED);
     let a = fine.render(&mut data, &camera).unwrap();
     let b = fast.render(&mut data, &camera).unwrap();
@@ -486,7 +486,7 @@ fn without_a_gl_driver_the_child_reports_egl_unavailable() {
     // The same answer the second time: EGL is set up once per process.
     assert_eq!(Renderer::new(Arc::clone(&m), WIDTH, HEIGHT).unwrap_err(), e);
     // Simulation does not need EGL.
-    let mut data = Data::new(m);
+    let mut data = Data::try_new(m).unwrap();
     data.step();
     eprintln!("{text}");
 }

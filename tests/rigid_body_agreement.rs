@@ -150,7 +150,7 @@ fn check_arm(name: &str, model: &Arc<Model>, check_inverse: bool, seed: u64) -> 
     let n = rb.dof();
     assert_eq!(n, model.nv(), "{name}: one dof per joint");
     let kinds = model.joint_kinds();
-    let mut data = Data::new(Arc::clone(model));
+    let mut data = Data::try_new(Arc::clone(model)).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut q, mut qd, mut qdd) = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n));
     let mut m = DMatrix::zeros(n, n);
@@ -270,7 +270,7 @@ fn json_round_trip_gives_bit_identical_mass_matrix() {
 #[test]
 fn mass_matrix_check_sees_small_terms() {
     let (_, model) = own_arms().pop().unwrap();
-    let mut data = Data::new(Arc::clone(&model));
+    let mut data = Data::try_new(Arc::clone(&model)).unwrap();
     let q = DVector::from_vec(vec![0.3, -0.7, 0.1, 1.1, -0.4, 2.0]);
     data.qpos_mut().copy_from_slice(q.as_slice());
     data.forward();

@@ -7,7 +7,7 @@
 
 use mj_ilc::plant::PlantVariant;
 use mj_ilc::scenario::Scenario;
-use mj_ilc::study::{self, DhatCheck};
+use mj_ilc::studies::checked_run::{self, DhatCheck};
 
 fn check(plant: &str, disturbance: bool) {
     let variant = PlantVariant::find(plant).expect("plant is in the catalogue");
@@ -17,7 +17,8 @@ fn check(plant: &str, disturbance: bool) {
         scenario.disturbance.scale = 0.0;
     }
     let scenario = scenario.validate().unwrap();
-    let result = study::run(&scenario, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
+    let result =
+        checked_run::run_scenario(&scenario, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
     assert!(
         result.outcome.divergence.is_none(),
         "{plant}: {:?}",

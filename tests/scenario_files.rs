@@ -4,9 +4,9 @@
 mod common;
 
 use common::{arm_xml, mj_ilc, stderr, summary, write};
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::plant::load_arm;
 use mj_ilc::scenario::Scenario;
-use mj_ilc::study::{self, DhatCheck};
+use mj_ilc::studies::checked_run::{self, DhatCheck};
 use std::path::Path;
 
 /// A bad scenario file: exit 2, one line on stderr naming the file and `needles`, nothing written.
@@ -181,9 +181,9 @@ fn example_scenarios_run() {
             .unwrap_or_else(|e| panic!("{e}"))
             .with(|s| s.iterations = 2)
             .unwrap();
-        let model = load_arm_model(s.plant.model.as_deref(), s.dt)
+        let model = load_arm(s.plant.model.as_deref(), s.dt)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        let r = study::run(&s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
+        let r = checked_run::run_scenario(&s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
         assert!(r.outcome.divergence.is_none(), "{}", p.display());
         n += 1;
     }

@@ -11,9 +11,9 @@ use std::sync::Arc;
 use common::{mj_ilc, stderr, summary};
 use mj_ilc::experiment::{IterationStats, Status};
 use mj_ilc::mujoco::Model;
-use mj_ilc::plant::{load_arm_model, MujocoPlant, Plant};
+use mj_ilc::plant::{load_arm, MujocoPlant, Plant};
 use mj_ilc::scenario::{AntiWindup, PerJoint, Scenario, ValidScenario};
-use mj_ilc::study::{self, DhatCheck};
+use mj_ilc::studies::checked_run::{self, DhatCheck};
 
 fn models(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -40,12 +40,15 @@ fn limited_two_link(dir: &Path, limit: f64) -> PathBuf {
 #[test]
 fn plant_clamps_at_its_ctrlrange() {
     let dir = tempfile::tempdir().unwrap();
-    let limited = load_arm_model(Some(&limited_two_link(dir.path(), 50.0)), 1e-3).unwrap();
-    let free = load_arm_model(None, 1e-3).unwrap();
-    let unclamped = Arc::new(limited.without_actuator_limits());
+    let limited = load_arm(Some(&limited_two_link(dir.path(), 50.0)), 1e-3)
+        .unwrap()
+        .model()
+        .clone();
+    let free = load_arm(None, 1e-3).unwrap().model().clone();
+    let unclamped = Arc::new(limited.without_actuator_limits().unwrap());
     let run = |model: &Arc<Model>, tau: [f64; 2]| {
         let mut p = MujocoPlant::new(Arc::clone(model)).unwrap();
-        p.reset(&[-1.0, 0.5], &[0.0, 0.0]);
+        p.reset(&[-1.0, 0.5], &[0.0, 0.0]).unwrap();
         for _ in 0..100 {
             p.step(&tau, &[0.0, 0.0]).unwrap();
         }
@@ -79,9 +82,9 @@ fn paper_with_limit(tau_max: f64, iterations: usize, anti_windup: AntiWindup) ->
 #[test]
 fn controller_saturates_and_counts_its_saturated_samples() {
     let s = paper_with_limit(138.0, 3, AntiWindup::None);
-    let model = load_arm_model(None, s.dt).unwrap();
+    let model = load_arm(None, s.dt).unwrap();
     let mut checked = 0;
-    let r = study::run(&s, &model, DhatCheck::Sparse, &mut |stats, trace| {
+    let r = checked_run::run_scenario(&s, &model, DhatCheck::Sparse, &mut |stats, trace| {
         for j in 0..2 {
             let mut over = 0;
             for (tau, demand) in trace.tau.joint(j).zip(trace.demand.joint(j)) {
@@ -119,10 +122,10 @@ fn max_dhat(its: &[IterationStats], k: usize) -> f64 {
 ///   8.71e-3 → 1.72e-3 rad) and every run completes.
 #[test]
 fn plain_law_winds_up_against_a_limit_and_clip_stops_it() {
-    let model = load_arm_model(None, 1e-3).unwrap();
+    let model = load_arm(None, 1e-3).unwrap();
     let run = |aw| {
         let s = paper_with_limit(138.0, 100, aw);
-        study::run(&s, &model, DhatCheck::Sparse, &mut |_, _| {})
+        checked_run::run_scenario(&s, &model, DhatCheck::Sparse, &mut |_, _| {})
             .unwrap()
             .outcome
     };
@@ -158,10 +161,10 @@ fn freeze_does_not_push_into_the_limit() {
     let mut s = paper_with_limit(138.0, 4, AntiWindup::Freeze).into_inner();
     s.learning.qfilter_hz = None;
     let s = s.validate().unwrap();
-    let model = load_arm_model(None, s.dt).unwrap();
+    let model = load_arm(None, s.dt).unwrap();
     let mut previous: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     let mut frozen = 0;
-    study::run(&s, &model, DhatCheck::Sparse, &mut |_, trace| {
+    checked_run::run_scenario(&s, &model, DhatCheck::Sparse, &mut |_, trace| {
         let dhat: Vec<f64> = trace.dhat.joint(0).collect();
         let tau: Vec<f64> = trace.tau.joint(0).collect();
         let demand: Vec<f64> = trace.demand.joint(0).collect();
@@ -215,8 +218,8 @@ fn ignoring_model_limits_is_the_unlimited_arm() {
         })
         .unwrap();
     let run = |s: &ValidScenario| {
-        let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
-        study::run(s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap()
+        let model = load_arm(s.plant.model.as_deref(), s.dt).unwrap();
+        checked_run::run_scenario(s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap()
     };
     let (a, b) = (run(&limited), run(&free));
     assert_eq!(a.outcome, b.outcome);
@@ -251,8 +254,8 @@ fn real_arms_run_with_their_limits() {
             .unwrap()
             .with(|s| s.iterations = 3)
             .unwrap();
-        let model = load_arm_model(s.plant.model.as_deref(), s.dt).unwrap();
-        let r = study::run(&s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
+        let model = load_arm(s.plant.model.as_deref(), s.dt).unwrap();
+        let r = checked_run::run_scenario(&s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
         let want: Vec<[f64; 2]> = limits.iter().map(|&l| [-l, l]).collect();
         assert_eq!(r.torque_limits, Some(want), "{name}");
         for it in &r.outcome.iterations {

@@ -1,24 +1,22 @@
 //! What d̂ should have learned: the torque the controller's model is missing along the motion
-//! actually flown, from MuJoCo's inverse dynamics.
+//! actually flown, from the plant's own inverse dynamics.
 //!
 //! Law (16) supplies M̂(q) v + Ĉ(q, q̇) q̇ + d̂ (hats: the controller's nominal model). The plant needs
-//! τ = qfrc_inverse(q, q̇, q̈) + d to move as it did (MuJoCo's `mj_inverse` gives the generalised force
-//! that produces q̈, including gravity, passive forces and friction; the plant feels −d). With
-//! perfect tracking, v = q̈, so the torque d̂ must supply is
-//! d* = qfrc_inverse + d − M̂ q̈ − Ĉ q̇: d + G on the nominal plant, plus every model error elsewhere.
-
-use std::sync::Arc;
+//! τ = F(q, q̇, q̈) + d to move as it did, F its inverse dynamics (for MuJoCo, `mj_inverse`'s
+//! generalised force that produces q̈, including gravity, passive forces and friction; the plant
+//! feels −d). With perfect tracking, v = q̈, so the torque d̂ must supply is
+//! d* = F + d − M̂ q̈ − Ĉ q̇: d + G on the nominal plant, plus every model error elsewhere.
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::dynamics::NominalModel;
 use crate::experiment::{JointSeries, Trace};
-use crate::mujoco::{Data, Model};
+use crate::plant::InverseDynamics;
 
-/// Evaluates d* on recorded traces, with a `Data` of its own. Buffers are sized once.
-#[derive(Debug)]
+/// Evaluates d* on recorded traces, with the plant's inverse dynamics. Buffers are sized once.
 pub struct MissingTorque {
-    data: Data,
+    inverse: Box<dyn InverseDynamics>,
+    plant_force: Vec<f64>,
     nominal: Box<dyn NominalModel>,
     q: DVector<f64>,
     qd: DVector<f64>,
@@ -30,11 +28,12 @@ pub struct MissingTorque {
 }
 
 impl MissingTorque {
-    /// For the plant `model` and the controller's `nominal` model (of the same n).
-    pub fn new(model: Arc<Model>, nominal: Box<dyn NominalModel>) -> Self {
+    /// For the plant's `inverse` dynamics and the controller's `nominal` model (of the same n).
+    pub fn new(inverse: Box<dyn InverseDynamics>, nominal: Box<dyn NominalModel>) -> Self {
         let n = nominal.dof();
         MissingTorque {
-            data: Data::new(model),
+            inverse,
+            plant_force: vec![0.0; n],
             nominal,
             q: DVector::zeros(n),
             qd: DVector::zeros(n),
@@ -65,12 +64,14 @@ impl MissingTorque {
             }
             self.q.copy_from_slice(trace.q.get(i));
             self.qd.copy_from_slice(trace.qd.get(i));
-            self.data.qpos_mut().copy_from_slice(self.q.as_slice());
-            self.data.qvel_mut().copy_from_slice(self.qd.as_slice());
-            self.data.qacc_mut().copy_from_slice(self.qdd.as_slice());
-            self.data.inverse();
+            self.inverse.force(
+                self.q.as_slice(),
+                self.qd.as_slice(),
+                self.qdd.as_slice(),
+                &mut self.plant_force,
+            );
             for (j, need) in needed.iter_mut().enumerate() {
-                *need = self.data.qfrc_inverse()[j] + trace.d.get(i)[j];
+                *need = self.plant_force[j] + trace.d.get(i)[j];
             }
             self.nominal.inertial_force(
                 &self.q,
@@ -107,5 +108,13 @@ impl MissingTorque {
             den += b;
         }
         (num / den).sqrt()
+    }
+}
+
+impl std::fmt::Debug for MissingTorque {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MissingTorque")
+            .field("dof", &self.q.len())
+            .finish_non_exhaustive()
     }
 }

@@ -1,10 +1,9 @@
-//! Checks of what the controller learned, against the simulator's own physics.
+//! Theory from the nominal model and the arm's description: the Theorem's conditions
+//! ([`conditions`]), the lifted system and what it predicts ([`lifted`]), and the check of what d̂
+//! learned against the plant's own inverse dynamics ([`MissingTorque`]).
 
 pub mod conditions;
 mod dhat;
+pub mod lifted;
 
 pub use dhat::MissingTorque;
-
-/// The lifted system lives with the controller (floor 2: the norm-optimal law linearises the
-/// loop with it); re-exported here, where the theory checks have always named it.
-pub use crate::control::lifted;

@@ -5,38 +5,32 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::dynamics::NominalModel;
 
-/// The gains of laws (16) and (17), one diagonal entry per joint: Kv = diag(kv), Kp = diag(kp),
-/// z = ė + diag(σ) e, d̂ ← d̂ + diag(η) z. The paper's are the same on every joint.
+/// The gains of law (16), one diagonal entry per joint: Kv = diag(kv), Kp = diag(kp). The
+/// paper's are the same on every joint.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Gains {
+pub struct FeedbackGains {
     /// kv per joint, 1/s.
     pub kv: DVector<f64>,
     /// kp per joint, 1/s² (the paper sets kp = σ kv).
     pub kp: DVector<f64>,
-    /// σ per joint, 1/s.
-    pub sigma: DVector<f64>,
-    /// η per joint, N·m·s/rad (d̂ gains η z per iteration).
-    pub eta: DVector<f64>,
 }
 
-impl Gains {
-    /// Kv = 150, Kp = 18000, σ = 120, η = 3 (section 4).
-    pub const PAPER: [f64; 4] = [150.0, 18000.0, 120.0, 3.0];
+impl FeedbackGains {
+    /// Kv = 150 (1/s) and Kp = 18000 (1/s²) of section 4.
+    pub const PAPER: [f64; 2] = [150.0, 18000.0];
 
     /// The same gains on each of `n` joints.
-    pub fn uniform(n: usize, kv: f64, kp: f64, sigma: f64, eta: f64) -> Self {
-        Gains {
+    pub fn uniform(n: usize, kv: f64, kp: f64) -> Self {
+        FeedbackGains {
             kv: DVector::from_element(n, kv),
             kp: DVector::from_element(n, kp),
-            sigma: DVector::from_element(n, sigma),
-            eta: DVector::from_element(n, eta),
         }
     }
 
     /// The paper's gains on each of `n` joints.
     pub fn paper(n: usize) -> Self {
-        let [kv, kp, sigma, eta] = Self::PAPER;
-        Self::uniform(n, kv, kp, sigma, eta)
+        let [kv, kp] = Self::PAPER;
+        Self::uniform(n, kv, kp)
     }
 
     /// The number of joints.
@@ -75,7 +69,7 @@ pub enum FeedbackForm {
 #[derive(Debug, Clone)]
 pub struct FeedbackLaw {
     form: FeedbackForm,
-    gains: Gains,
+    gains: FeedbackGains,
     v: DVector<f64>,
     mass: DMatrix<f64>,
     force: DVector<f64>,
@@ -83,7 +77,7 @@ pub struct FeedbackLaw {
 
 impl FeedbackLaw {
     /// The feedback `form` with `gains` (n = `gains.dof()`).
-    pub fn new(form: FeedbackForm, gains: Gains) -> Self {
+    pub fn new(form: FeedbackForm, gains: FeedbackGains) -> Self {
         let n = gains.dof();
         FeedbackLaw {
             form,
@@ -100,7 +94,7 @@ impl FeedbackLaw {
     }
 
     /// The gains.
-    pub fn gains(&self) -> &Gains {
+    pub fn gains(&self) -> &FeedbackGains {
         &self.gains
     }
 
@@ -135,7 +129,7 @@ impl FeedbackLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::ArmParams;
+    use crate::dynamics::TwoLinkArm;
     use approx::assert_relative_eq;
     use nalgebra::Vector2;
 
@@ -144,8 +138,8 @@ mod tests {
     /// Tolerance: one Cholesky solve of a well-conditioned 2×2 system, ~1e-13 relative.
     #[test]
     fn exact_model_linearises_the_loop() {
-        let mut p = ArmParams::PAPER;
-        let mut law = FeedbackLaw::new(FeedbackForm::ModelBased, Gains::paper(2));
+        let mut p = TwoLinkArm::PAPER;
+        let mut law = FeedbackLaw::new(FeedbackForm::ModelBased, FeedbackGains::paper(2));
         let v = |a: f64, b: f64| DVector::from_vec(vec![a, b]);
         let (q, qd) = (v(-1.1, 0.4), v(0.3, -0.7));
         let (e, ed, qdd_d) = (v(1e-3, -2e-3), v(0.01, 0.02), v(0.5, -0.2));

@@ -16,6 +16,10 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Matrix3, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
+/// Largest chain description file read, bytes: a description is a few kB per body; the bound
+/// keeps a wrong path (a log, a device) from being read without end.
+pub const MAX_CHAIN_BYTES: u64 = 16 << 20;
+
 /// How far from 1 the norm of a quaternion or joint axis may be (absolute): rounding in a file
 /// written with 9 or more significant digits stays below it.
 pub const UNIT_TOLERANCE: f64 = 1e-9;
@@ -237,10 +241,11 @@ impl ChainDescription {
     /// description, [`ChainError::File`] if the description is not valid (see
     /// [`ChainDescription::validate`]).
     pub fn from_json_file(path: &Path) -> Result<Self, ChainError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ChainError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::files::read_text_bounded(path, MAX_CHAIN_BYTES, "a chain description")
+            .map_err(|source| ChainError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
         let json_error = |key: String, message: String| ChainError::Json {
             path: path.to_path_buf(),
             key,

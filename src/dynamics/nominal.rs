@@ -58,7 +58,7 @@ pub trait NominalModel: Send + std::fmt::Debug {
     }
 }
 
-impl NominalModel for super::ArmParams {
+impl NominalModel for super::TwoLinkArm {
     fn dof(&self) -> usize {
         2
     }
@@ -68,7 +68,7 @@ impl NominalModel for super::ArmParams {
     }
 
     fn mass_matrix(&mut self, q: &DVector<f64>, out: &mut DMatrix<f64>) {
-        out.copy_from(&super::ArmParams::mass_matrix(self, &two(q)));
+        out.copy_from(&super::TwoLinkArm::mass_matrix(self, &two(q)));
     }
 
     fn coriolis_force(&mut self, q: &DVector<f64>, qd: &DVector<f64>, out: &mut DVector<f64>) {
@@ -77,7 +77,7 @@ impl NominalModel for super::ArmParams {
     }
 
     fn gravity(&mut self, q: &DVector<f64>, out: &mut DVector<f64>) {
-        out.copy_from(&super::ArmParams::gravity(self, &two(q)));
+        out.copy_from(&super::TwoLinkArm::gravity(self, &two(q)));
     }
 }
 

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 /// Physical parameters of the two-link arm, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ArmParams {
+pub struct TwoLinkArm {
     /// Mass of link 1, kg.
     pub m1: f64,
     /// Mass of link 2, kg.
@@ -35,14 +35,14 @@ pub struct ArmParams {
     pub inertia: [f64; 2],
 }
 
-impl ArmParams {
+impl TwoLinkArm {
     /// The arm of section 4: m1 = m2 = 0.5 kg, l1 = 1.0 m, l2 = 1.4 m, g = 9.81 m/s², point masses
     /// at the tips.
-    pub const PAPER: ArmParams = ArmParams::point_masses(0.5, 0.5, 1.0, 1.4, 9.81);
+    pub const PAPER: TwoLinkArm = TwoLinkArm::point_masses(0.5, 0.5, 1.0, 1.4, 9.81);
 
     /// Point masses at the link tips, as in the paper.
     pub const fn point_masses(m1: f64, m2: f64, l1: f64, l2: f64, g: f64) -> Self {
-        ArmParams {
+        TwoLinkArm {
             m1,
             m2,
             l1,
@@ -55,7 +55,7 @@ impl ArmParams {
 
     /// The same arm with rotational inertia `inertia` (kg·m²) added about each link's centre of mass.
     pub fn with_inertia(self, inertia: [f64; 2]) -> Self {
-        ArmParams { inertia, ..self }
+        TwoLinkArm { inertia, ..self }
     }
 
     /// Coefficient m2 l1 lc2 shared by the configuration-dependent terms, kg·m².
@@ -87,7 +87,7 @@ impl ArmParams {
         Vector2::new(g1, g2)
     }
 
-    /// ∂G/∂q, entry (i, j) = ∂G_i/∂q_j, N·m/rad: the derivative of [`ArmParams::gravity`].
+    /// ∂G/∂q, entry (i, j) = ∂G_i/∂q_j, N·m/rad: the derivative of [`TwoLinkArm::gravity`].
     pub(crate) fn gravity_jacobian(&self, q: &Vector2<f64>) -> Matrix2<f64> {
         let outer = self.m2 * self.com[1] * self.g * (q[0] + q[1]).sin();
         let inner = (self.m1 * self.com[0] + self.m2 * self.l1) * self.g * q[0].sin();
@@ -125,7 +125,7 @@ mod tests {
     /// above both and far below an error in any term (~1–17 N·m/rad).
     #[test]
     fn gravity_jacobian_matches_differences() {
-        let p = ArmParams::PAPER.with_inertia([0.01, 0.02]);
+        let p = TwoLinkArm::PAPER.with_inertia([0.01, 0.02]);
         let h = 1e-6;
         for &(q1, q2) in &[(0.3, -1.2), (-2.0, 0.7), (1.9, 3.0), (0.0, 0.0)] {
             let q = Vector2::new(q1, q2);
@@ -158,7 +158,7 @@ mod tests {
         /// definiteness is checked through both eigenvalues of the 2×2 matrix.
         #[test]
         fn mass_matrix_is_symmetric_positive_definite(q1 in angle(), q2 in angle()) {
-            let m = ArmParams::PAPER.mass_matrix(&Vector2::new(q1, q2));
+            let m = TwoLinkArm::PAPER.mass_matrix(&Vector2::new(q1, q2));
             prop_assert_eq!(m[(0, 1)], m[(1, 0)]);
             let eig = m.symmetric_eigenvalues();
             prop_assert!(eig.min() > 0.0, "eigenvalues {eig:?}");
@@ -167,7 +167,7 @@ mod tests {
         /// C(q, 0) = 0 exactly: every term of C carries a velocity factor.
         #[test]
         fn coriolis_vanishes_at_rest(q1 in angle(), q2 in angle()) {
-            let c = ArmParams::PAPER.coriolis(&Vector2::new(q1, q2), &Vector2::zeros());
+            let c = TwoLinkArm::PAPER.coriolis(&Vector2::new(q1, q2), &Vector2::zeros());
             prop_assert_eq!(c, Matrix2::zeros());
         }
 
@@ -177,7 +177,7 @@ mod tests {
         /// yet safely above both.
         #[test]
         fn mdot_minus_2c_is_skew_symmetric(q1 in angle(), q2 in angle(), v1 in rate(), v2 in rate()) {
-            let p = ArmParams::PAPER.with_inertia([0.01, 0.02]);
+            let p = TwoLinkArm::PAPER.with_inertia([0.01, 0.02]);
             let q = Vector2::new(q1, q2);
             let qd = Vector2::new(v1, v2);
             let h = 1e-6;
@@ -190,7 +190,7 @@ mod tests {
         /// The closed-form ∂M/∂q2 agrees with a central difference (same error budget as above).
         #[test]
         fn mass_matrix_derivative_matches_difference(q1 in angle(), q2 in angle()) {
-            let p = ArmParams::PAPER;
+            let p = TwoLinkArm::PAPER;
             let q = Vector2::new(q1, q2);
             let h = 1e-6;
             let fd = (p.mass_matrix(&(q + Vector2::new(0.0, h))) - p.mass_matrix(&(q - Vector2::new(0.0, h)))) / (2.0 * h);
@@ -202,7 +202,7 @@ mod tests {
     /// stretched out (q = 0) it is the full moment of both masses: (m1 l1 + m2 (l1 + l2)) g.
     #[test]
     fn gravity_at_reference_poses() {
-        let p = ArmParams::PAPER;
+        let p = TwoLinkArm::PAPER;
         let down = p.gravity(&Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0));
         assert!(down.amax() < 1e-14, "{down}");
         let flat = p.gravity(&Vector2::zeros());
@@ -219,7 +219,7 @@ mod tests {
     fn mass_matrix_matches_paper_formula() {
         let (m1, m2, l1, l2) = (0.5, 0.5, 1.0, 1.4);
         let q2: f64 = 0.7;
-        let m = ArmParams::PAPER.mass_matrix(&Vector2::new(0.3, q2));
+        let m = TwoLinkArm::PAPER.mass_matrix(&Vector2::new(0.3, q2));
         let m11 = m2 * l2 * l2 + 2.0 * m2 * l1 * l2 * q2.cos() + (m1 + m2) * l1 * l1;
         let m12 = m2 * l2 * l2 + m2 * l1 * l2 * q2.cos();
         assert_relative_eq!(m[(0, 0)], m11, max_relative = 1e-15);

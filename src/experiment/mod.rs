@@ -1,10 +1,10 @@
 //! The iteration loop: reset, step, record, learn. It takes the pieces (a [`Plant`], a
-//! [`Controller`], a [`RunSetup`]); [`crate::scenario`] builds them from a file.
+//! [`Controller`], a [`RunSetup`]) and nothing else; [`crate::scenario`] plans them from a file.
 
 mod outcome;
 mod trace;
 
-pub use outcome::{Divergence, RunOutcome, Status, DIVERGING_FACTOR};
+pub use outcome::{Divergence, LearningLog, RunOutcome, Status, DIVERGING_FACTOR};
 pub use trace::{IterationStats, JointCounts, JointSeries, JointValues, Trace};
 
 use rand::SeedableRng;
@@ -44,24 +44,6 @@ impl Noise {
             *m = x + self.qd.sample(r);
         }
     }
-}
-
-/// Why a run could not start.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum RunError {
-    /// The plant model is not an arm the controller can drive.
-    #[error("plant: {0}")]
-    Plant(#[from] crate::plant::ArmError),
-    /// The nominal model could not be built for this plant.
-    #[error(transparent)]
-    Nominal(#[from] crate::scenario::NominalError),
-    /// A per-joint scenario value does not fit the plant's n joints.
-    #[error(transparent)]
-    Scenario(#[from] crate::scenario::InvalidValue),
-    /// The plant, controller and setup do not fit together.
-    #[error(transparent)]
-    Setup(#[from] SetupError),
 }
 
 /// Why the pieces handed to [`run`] do not fit together.
@@ -161,8 +143,6 @@ pub fn run(
     let n = setup.steps;
     let joints = plant.dof();
     let dt = plant.dt();
-    let mut noise = setup.noise.clone();
-    let (mut qm, mut qdm) = (vec![0.0; joints], vec![0.0; joints]);
     // d(t_i) is the same every iteration: computed once per run, one sample per column.
     let mut d_all = nalgebra::DMatrix::zeros(joints, n + 1);
     for (i, mut col) in d_all.column_iter_mut().enumerate() {
@@ -170,43 +150,23 @@ pub fn run(
     }
     let mut trace = Trace::with_capacity(joints, n + 1);
     let mut iterations = Vec::with_capacity(setup.iterations.min(100_000));
+    let mut learning = LearningLog::default();
+    let mut measured = Measured {
+        noise: setup.noise.clone(),
+        q: vec![0.0; joints],
+        qd: vec![0.0; joints],
+    };
     for k in 1..=setup.iterations {
         trace.clear();
-        plant.reset(&setup.q0, &setup.qd0);
-        let mut divergence = None;
-        for i in 0..=n {
-            let t = i as f64 * dt;
-            let (q, qd) = plant.state();
-            let cmd = match &mut noise {
-                Some(noise) => {
-                    noise.measure(q, qd, &mut qm, &mut qdm);
-                    controller.command(i, &qm, &qdm)
-                }
-                None => controller.command(i, q, qd),
-            };
-            let d = d_all.column(i);
-            let d = d.as_slice();
-            trace.push(t, q, qd, cmd, d);
-            if !cmd.tau.iter().all(|x| x.is_finite()) {
-                divergence = Some(Divergence {
-                    k,
-                    t,
-                    reason: "the controller's torque became non-finite".into(),
-                });
-                break;
-            }
-            if i < n {
-                let tau = cmd.tau.as_slice();
-                if let Err(e) = plant.step(tau, d) {
-                    divergence = Some(Divergence {
-                        k,
-                        t: t + dt,
-                        reason: e.to_string(),
-                    });
-                    break;
-                }
-            }
-        }
+        let divergence = iterate(
+            k,
+            plant,
+            controller,
+            setup,
+            &d_all,
+            &mut measured,
+            &mut trace,
+        );
         let stats = trace.stats(k, divergence.is_some());
         on_iteration(&stats, &trace);
         iterations.push(stats);
@@ -214,12 +174,73 @@ pub fn run(
             return Ok(RunOutcome {
                 iterations,
                 divergence,
+                learning,
             });
         }
-        controller.end_iteration();
+        learning.record(k, controller.end_iteration());
     }
     Ok(RunOutcome {
         iterations,
         divergence: None,
+        learning,
     })
+}
+
+/// What the controller reads: the true state, or the state plus the noise.
+struct Measured {
+    noise: Option<Noise>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+}
+
+/// Iteration `k` from its reset to its end, or to the sample where it diverged (returned), into
+/// `trace`. `d_all` holds d(t_i), one column per sample.
+fn iterate(
+    k: usize,
+    plant: &mut dyn Plant,
+    controller: &mut dyn Controller,
+    setup: &RunSetup,
+    d_all: &nalgebra::DMatrix<f64>,
+    measured: &mut Measured,
+    trace: &mut Trace,
+) -> Option<Divergence> {
+    let (n, dt) = (setup.steps, plant.dt());
+    if let Err(e) = plant.reset(&setup.q0, &setup.qd0) {
+        return Some(Divergence {
+            k,
+            t: 0.0,
+            reason: format!("the plant could not be reset: {e}"),
+        });
+    }
+    for i in 0..=n {
+        let t = i as f64 * dt;
+        let (q, qd) = plant.state();
+        let cmd = match &mut measured.noise {
+            Some(noise) => {
+                noise.measure(q, qd, &mut measured.q, &mut measured.qd);
+                controller.command(i, &measured.q, &measured.qd)
+            }
+            None => controller.command(i, q, qd),
+        };
+        let d = d_all.column(i);
+        let d = d.as_slice();
+        trace.push(t, q, qd, cmd, d);
+        if !cmd.tau.iter().all(|x| x.is_finite()) {
+            return Some(Divergence {
+                k,
+                t,
+                reason: "the controller's torque became non-finite".into(),
+            });
+        }
+        if i < n {
+            if let Err(e) = plant.step(cmd.tau.as_slice(), d) {
+                return Some(Divergence {
+                    k,
+                    t: t + dt,
+                    reason: e.to_string(),
+                });
+            }
+        }
+    }
+    None
 }

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::IterationStats;
+use crate::control::{Learned, LearningError};
 
 /// Where a run stopped because the simulation diverged.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -22,6 +23,58 @@ pub struct RunOutcome {
     pub iterations: Vec<IterationStats>,
     /// Where the run diverged, if it did.
     pub divergence: Option<Divergence>,
+    /// What the learning law's updates did.
+    pub learning: LearningLog,
+}
+
+/// What the learning law's updates did over a run: each iteration that ran to its end is
+/// followed by one update.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct LearningLog {
+    /// Updates asked for.
+    pub updates: usize,
+    /// Updates that failed (d̂ then left as it was).
+    pub failed: usize,
+    /// The first failure: the iteration whose record it learned from, and why.
+    pub first_failure: Option<(usize, String)>,
+    /// What the law said of changes it made to itself: the iteration, and what.
+    pub notices: Vec<(usize, String)>,
+}
+
+impl LearningLog {
+    /// Records the update after iteration `k`.
+    pub(crate) fn record(&mut self, k: usize, update: Result<Learned, LearningError>) {
+        self.updates += 1;
+        match update {
+            Ok(Learned {
+                notice: Some(notice),
+            }) => self.notices.push((k, notice)),
+            Ok(_) => {}
+            Err(e) => {
+                self.failed += 1;
+                if self.first_failure.is_none() {
+                    self.first_failure = Some((k, e.to_string()));
+                }
+            }
+        }
+    }
+
+    /// What a run should say of the updates, in one line; `None` if every update was like the
+    /// others.
+    pub fn summary(&self) -> Option<String> {
+        let failed = self.first_failure.as_ref().map(|(k, why)| {
+            format!(
+                "the learning law's update failed after {} of {} iterations (first after k = \
+                 {k}: {why}); d̂ was left unchanged then",
+                self.failed, self.updates
+            )
+        });
+        let said = failed
+            .into_iter()
+            .chain(self.notices.iter().map(|(_, n)| n.clone()))
+            .collect::<Vec<String>>();
+        (!said.is_empty()).then(|| said.join("; "))
+    }
 }
 
 /// How a run ended.
@@ -123,6 +176,7 @@ mod tests {
                 t: 0.5,
                 reason: "test".into(),
             }),
+            learning: LearningLog::default(),
         }
     }
 

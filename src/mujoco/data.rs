@@ -1,10 +1,9 @@
 //! The `mjData` of a model: the simulation state and everything computed from it.
 
-use std::io::Write;
 use std::ptr::NonNull;
 use std::sync::Arc;
 
-use super::{ffi, Model};
+use super::{ffi, Model, MujocoError};
 
 /// Simulation state of one [`Model`]. Holds its model through an [`Arc`], so a `Data` can be
 /// stored, boxed, returned and sent to another thread, and the model outlives it; many `Data`
@@ -117,16 +116,15 @@ macro_rules! slice_accessors {
 
 impl Data {
     /// Allocates the state for `model`, at its reference configuration.
-    pub fn new(model: Arc<Model>) -> Self {
-        // SAFETY: the model is valid. mj_makeData either returns a valid pointer or calls
-        // mju_error (out of memory), whose hook ends the process, so a null return is not expected; it is
-        // still checked.
+    ///
+    /// # Errors
+    /// MuJoCo returned no state (out of memory). MuJoCo 2.2 itself answers most allocation
+    /// failures with `mju_error`, whose hook ends the process ([`super::install_handlers`]).
+    pub fn try_new(model: Arc<Model>) -> Result<Self, MujocoError> {
+        // SAFETY: the model is valid (owned by the Arc for the life of the Data).
         let raw = unsafe { ffi::mj_makeData(model.as_ptr()) };
-        let ptr = NonNull::new(raw).unwrap_or_else(|| {
-            let _ = writeln!(std::io::stderr(), "error: MuJoCo could not allocate mjData");
-            std::process::exit(super::hooks::MUJOCO_ERROR_EXIT)
-        });
-        Data { ptr, model }
+        let ptr = NonNull::new(raw).ok_or(MujocoError::OutOfMemory { what: "mjData" })?;
+        Ok(Data { ptr, model })
     }
 
     /// The model this state belongs to.
@@ -173,6 +171,7 @@ impl Data {
         unsafe { ffi::mj_forward(self.model.as_ptr(), self.ptr.as_ptr()) };
     }
 
+    #[cfg(feature = "render")]
     /// Positions and orientations from qpos alone (`mj_kinematics`): body, geom and site frames,
     /// without the dynamics `forward` also computes.
     pub(super) fn kinematics(&mut self) {
@@ -180,6 +179,7 @@ impl Data {
         unsafe { ffi::mj_kinematics(self.model.as_ptr(), self.ptr.as_ptr()) };
     }
 
+    #[cfg(feature = "render")]
     /// Every geom's position in the world frame, m, 3 values per geom (`geom_xpos`), as of the
     /// last `forward` or `kinematics`.
     pub(super) fn geom_xpos(&self) -> &[f64] {
@@ -189,6 +189,7 @@ impl Data {
         unsafe { super::raw_slice(self.ptr.as_ref().geom_xpos, n) }
     }
 
+    #[cfg(feature = "render")]
     /// The raw pointer, for the renderer's `mjv_updateScene` (which takes a mutable `mjData`).
     pub(super) fn as_mut_ptr(&mut self) -> *mut ffi::mjData {
         self.ptr.as_ptr()

@@ -4,24 +4,23 @@
 //! the model outlives every state made from it. Arrays are exposed as slices sized from the model.
 //! MuJoCo's process-wide warning and error hooks are installed once, by [`install_handlers`], before the first model is loaded.
 //!
-//! [`Renderer`] draws a state with MuJoCo's own OpenGL renderer into a [`Frame`], offscreen, in a
-//! [`GlContext`] made from EGL without any display; [`Camera`] and [`Framing`] say where it looks
-//! from. Without EGL on the machine only rendering fails, with [`RenderError::EglUnavailable`].
+//! `render` (the `render` feature) draws a state with MuJoCo's own OpenGL renderer, headless.
 
-mod camera;
 mod data;
-mod egl;
 mod ffi;
 mod hooks;
 mod model;
-mod render;
+#[cfg(feature = "render")]
+pub mod render;
 
-pub use camera::{Camera, CameraError, Framing};
 pub use data::{Data, Warning, WarningCounts};
-pub use egl::{EglPlatform, GlContext, GlInfo};
 pub use hooks::{install_handlers, MUJOCO_ERROR_EXIT};
-pub use model::{ActuatorInfo, JointKind, Model, MAX_MODEL_BYTES};
-pub use render::{Frame, Overlay, Quality, RenderError, Renderer, EGL_PACKAGES, GHOST_RGBA};
+pub use model::{ActuatorInfo, JointKind, Keyframe, Model, MAX_MODEL_BYTES};
+#[cfg(feature = "render")]
+pub use render::{
+    Camera, CameraError, EglPlatform, Frame, Framing, GlContext, GlInfo, Overlay, Quality,
+    RenderError, Renderer, EGL_PACKAGES, GHOST_RGBA,
+};
 
 use std::ffi::CStr;
 use std::path::PathBuf;
@@ -64,6 +63,12 @@ pub enum MujocoError {
         /// The path as given.
         path: PathBuf,
     },
+    /// MuJoCo could not allocate a model copy or a state.
+    #[error("MuJoCo could not allocate {what} (out of memory)")]
+    OutOfMemory {
+        /// What, e.g. `mjData`.
+        what: &'static str,
+    },
 }
 
 /// The `len` values MuJoCo allocated at `ptr`, as a slice; empty when `len` is 0, where MuJoCo
@@ -72,7 +77,7 @@ pub enum MujocoError {
 ///
 /// # Safety
 /// For `len > 0`: `ptr` points to `len` initialised values that stay alive and unmodified for `'a`.
-unsafe fn raw_slice<'a, T>(ptr: *const T, len: usize) -> &'a [T] {
+pub(in crate::mujoco) unsafe fn raw_slice<'a, T>(ptr: *const T, len: usize) -> &'a [T] {
     if len == 0 || ptr.is_null() {
         &[]
     } else {
@@ -85,7 +90,7 @@ unsafe fn raw_slice<'a, T>(ptr: *const T, len: usize) -> &'a [T] {
 ///
 /// # Safety
 /// As [`raw_slice`], and no other reference to the values exists for `'a`.
-unsafe fn raw_slice_mut<'a, T>(ptr: *mut T, len: usize) -> &'a mut [T] {
+pub(in crate::mujoco) unsafe fn raw_slice_mut<'a, T>(ptr: *mut T, len: usize) -> &'a mut [T] {
     if len == 0 || ptr.is_null() {
         &mut []
     } else {

@@ -77,6 +77,19 @@ impl ActuatorInfo {
     }
 }
 
+/// A named configuration of the model (`<keyframe><key>`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Keyframe {
+    /// Its name, or `key N` if unnamed.
+    pub name: String,
+    /// Its simulation time, s.
+    pub time: f64,
+    /// Its generalised positions (`nq`).
+    pub qpos: Vec<f64>,
+    /// Its generalised velocities (`nv`).
+    pub qvel: Vec<f64>,
+}
+
 impl Model {
     /// Loads and compiles an MJCF (or URDF) file.
     ///
@@ -233,26 +246,39 @@ impl Model {
         self.raw().opt.timestep
     }
 
-    /// Sets the integration step, s.
-    /// A copy of this model whose actuators clamp neither control nor force (`ctrllimited` and
-    /// `forcelimited` cleared): the same arm without its motors' torque limits.
-    pub fn without_actuator_limits(&self) -> Model {
+    /// An independent copy of this model (`mj_copyModel`).
+    ///
+    /// # Errors
+    /// MuJoCo could not allocate the copy.
+    fn copy(&self) -> Result<Model, MujocoError> {
         // SAFETY: `self.ptr` is a valid model; with a null destination mj_copyModel allocates a
         // new model and deep-copies every array into it, returning null only if allocation fails.
         let copy = unsafe { ffi::mj_copyModel(std::ptr::null_mut(), self.ptr.as_ptr()) };
-        let mut ptr = NonNull::new(copy).expect("MuJoCo could not allocate a copy of the model");
+        let ptr = NonNull::new(copy).ok_or(MujocoError::OutOfMemory {
+            what: "a copy of the model",
+        })?;
+        Ok(Model {
+            ptr,
+            load_warning: self.load_warning.clone(),
+        })
+    }
+
+    /// A copy of this model whose actuators clamp neither control nor force (`ctrllimited` and
+    /// `forcelimited` cleared): the same arm without its motors' torque limits.
+    ///
+    /// # Errors
+    /// MuJoCo could not allocate the copy.
+    pub fn without_actuator_limits(&self) -> Result<Model, MujocoError> {
+        let mut copy = self.copy()?;
         // SAFETY: the copy is owned here alone; its actuator_ctrllimited and actuator_forcelimited
         // arrays hold nu bytes each (empty slices when nu is 0).
         unsafe {
-            let m = ptr.as_mut();
+            let m = copy.ptr.as_mut();
             let nu = m.nu as usize;
             super::raw_slice_mut(m.actuator_ctrllimited, nu).fill(0);
             super::raw_slice_mut(m.actuator_forcelimited, nu).fill(0);
         }
-        Model {
-            ptr,
-            load_warning: self.load_warning.clone(),
-        }
+        Ok(copy)
     }
 
     /// The size of MuJoCo's offscreen framebuffer, pixels: `<visual><global offwidth offheight>`
@@ -262,6 +288,7 @@ impl Model {
         (g.offwidth.max(0) as u32, g.offheight.max(0) as u32)
     }
 
+    #[cfg(feature = "render")]
     /// A copy of this model whose offscreen framebuffer is `width` × `height` pixels with
     /// `samples` multisamples, and whose shadow map is `shadow_size` pixels square: in MuJoCo 2.2
     /// `mjr_makeContext` reads these from the model, and nothing changes them later.
@@ -271,23 +298,18 @@ impl Model {
         height: u32,
         samples: u32,
         shadow_size: u32,
-    ) -> Model {
-        // SAFETY: as in `without_actuator_limits`.
-        let copy = unsafe { ffi::mj_copyModel(std::ptr::null_mut(), self.ptr.as_ptr()) };
-        let mut ptr = NonNull::new(copy).expect("MuJoCo could not allocate a copy of the model");
+    ) -> Result<Model, MujocoError> {
+        let mut copy = self.copy()?;
         // SAFETY: the copy is owned here alone. The numbers fit in c_int: the caller checked the
         // sizes against the OpenGL limits, which are c_int, and the samples are clamped.
         unsafe {
-            let vis = &mut ptr.as_mut().vis;
+            let vis = &mut copy.ptr.as_mut().vis;
             vis.global.offwidth = width as c_int;
             vis.global.offheight = height as c_int;
             vis.quality.offsamples = samples.min(c_int::MAX as u32) as c_int;
             vis.quality.shadowsize = shadow_size as c_int;
         }
-        Model {
-            ptr,
-            load_warning: self.load_warning.clone(),
-        }
+        Ok(copy)
     }
 
     /// Each joint's range (`jnt_limited`, `jnt_range`), in joint order, if it is limited: rad for a
@@ -385,6 +407,41 @@ impl Model {
                 })
                 .collect()
         }
+    }
+
+    /// Every joint's name, in joint order (`joint N` for an unnamed one).
+    pub fn joint_names(&self) -> Vec<String> {
+        (0..self.raw().njnt as usize)
+            .map(|j| {
+                self.name(ffi::mjtObj__mjOBJ_JOINT, j)
+                    .unwrap_or_else(|| format!("joint {j}"))
+            })
+            .collect()
+    }
+
+    /// The model's keyframes (`<keyframe><key>`), in order: name (`key N` for an unnamed one),
+    /// time, qpos and qvel.
+    pub fn keyframes(&self) -> Vec<Keyframe> {
+        let m = self.raw();
+        let (nkey, nq, nv) = (m.nkey as usize, m.nq as usize, m.nv as usize);
+        // SAFETY: key_time has nkey entries, key_qpos nkey rows of nq, key_qvel nkey rows of nv.
+        let (time, qpos, qvel) = unsafe {
+            (
+                super::raw_slice(m.key_time, nkey),
+                super::raw_slice(m.key_qpos, nkey * nq),
+                super::raw_slice(m.key_qvel, nkey * nv),
+            )
+        };
+        (0..nkey)
+            .map(|k| Keyframe {
+                name: self
+                    .name(ffi::mjtObj__mjOBJ_KEY, k)
+                    .unwrap_or_else(|| format!("key {k}")),
+                time: time[k],
+                qpos: qpos[k * nq..(k + 1) * nq].to_vec(),
+                qvel: qvel[k * nv..(k + 1) * nv].to_vec(),
+            })
+            .collect()
     }
 
     fn name(&self, kind: ffi::mjtObj, id: usize) -> Option<String> {

@@ -16,7 +16,7 @@ macro_rules! variants {
         &[PlantVariant {
             name: "nominal",
             description: "the controller's own model (models/two_link.xml)",
-            xml: super::BUILTIN_MODEL_XML,
+            xml: super::mujoco_arm::BUILTIN_MODEL_XML,
         }, $( PlantVariant {
             name: $name,
             description: $desc,
@@ -41,12 +41,12 @@ pub const PLANTS: &[PlantVariant] = variants! {
 };
 
 impl PlantVariant {
-    /// The compiled model, checked as an arm, with timestep `dt` (s).
+    /// The arm, compiled and checked, with timestep `dt` (s).
     ///
     /// # Errors
-    /// Not expected for the built-in plants (the tests load each); as [`super::load_arm_model`].
-    pub fn load(&self, dt: f64) -> Result<std::sync::Arc<crate::mujoco::Model>, super::ModelError> {
-        super::load_arm_xml(
+    /// Not expected for the built-in plants (the tests load each); as [`super::load_arm`].
+    pub fn load(&self, dt: f64) -> Result<super::MujocoArm, super::ModelError> {
+        super::mujoco_arm::load_arm_xml(
             &format!("{}.xml", self.name),
             self.xml,
             &format!("builtin:{}", self.name),

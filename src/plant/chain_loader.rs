@@ -98,13 +98,10 @@ pub enum NotASerialChain {
     },
 }
 
-/// Copies a compiled model's fixed-base serial chain into a [`ChainDescription`]: every body but
-/// the world, in MuJoCo's order (welded bodies kept), with gravity (zero if the model disables it)
-/// and damping (zero if it disables passive forces).
-///
-/// # Errors
-/// [`NotASerialChain`] says what the model has instead of a chain of hinge and slide joints.
-pub fn chain_description(model: &Model) -> Result<ChainDescription, NotASerialChain> {
+/// The joint of every body (`None` for a body without one, the world included), after checking
+/// that the model's joints make a chain: one-dof joints, at most one per body, each at ref = 0,
+/// and no tendon or equality constraint coupling them.
+fn joint_of_each_body(model: &Model) -> Result<Vec<Option<usize>>, NotASerialChain> {
     let nbody = model.nbody();
     let kinds = model.joint_kinds();
     if kinds.is_empty() {
@@ -156,7 +153,21 @@ pub fn chain_description(model: &Model) -> Result<ChainDescription, NotASerialCh
         }
         joint_of_body[b] = Some(j);
     }
+    Ok(joint_of_body)
+}
 
+/// Copies a compiled model's fixed-base serial chain into a [`ChainDescription`]: every body but
+/// the world, in MuJoCo's order (welded bodies kept), with gravity (zero if the model disables it)
+/// and damping (zero if it disables passive forces).
+///
+/// # Errors
+/// [`NotASerialChain`] says what the model has instead of a chain of hinge and slide joints.
+pub fn chain_description(model: &Model) -> Result<ChainDescription, NotASerialChain> {
+    let joint_of_body = joint_of_each_body(model)?;
+    let nbody = model.nbody();
+    let kinds = model.joint_kinds();
+    let name = |b: usize| model.body_name(b).unwrap_or_else(|| format!("body {b}"));
+    let dof_address = model.joint_dof_addresses();
     let parents = model.body_parent_ids();
     let positions = model.body_positions();
     let quats = model.body_quats();

@@ -1,63 +1,34 @@
-//! Plants the controller can drive: the MuJoCo arm and an analytic RK4 arm, for any number of
-//! joints n.
+//! The simulator boundary: the plants the controller can drive, and the arms they are made from.
 //!
-//! Both take the torque τ and the disturbance d of Eq. (1) and hold them constant over one step
-//! (a zero-order hold at the control period), so the two can be compared sample for sample.
+//! Loading an arm happens once: [`load_arm`] compiles an MJCF file with MuJoCo and returns a
+//! [`MujocoArm`], whose [`ArmInfo`] is the plain data every layer above needs (joints, ranges,
+//! motor limits and where each came from, the chain, keyframes, the file's SHA-256) and which makes
+//! [`Plant`]s as the runs need them ([`PlantFactory`]). [`AnalyticArm`] is the same for an arm
+//! whose physics is a nominal model integrated by RK4, with no simulator at all. Nothing above
+//! this module names `mujoco::Model`; studies, analyses and sweeps take a factory, so each runs on
+//! any plant.
 
 mod analytic;
+mod arm_check;
+mod arm_info;
+mod boundary;
 mod catalog;
+mod chain_file;
 mod chain_loader;
 mod mujoco_arm;
+mod mujoco_plant;
 
-pub use analytic::AnalyticPlant;
-pub use catalog::{PlantVariant, PLANTS};
-pub use chain_loader::{chain_description, NotASerialChain};
-pub(crate) use mujoco_arm::load_arm_xml;
-pub use mujoco_arm::{
-    check_arm_model, load_arm_model, ArmError, ModelError, MujocoPlant, BUILTIN_MODEL_NAME,
-    BUILTIN_MODEL_XML,
+pub use analytic::{AnalyticArm, AnalyticPlant};
+pub use arm_check::{check_arm_model, ArmError, ModelError};
+pub use arm_info::{ArmInfo, JointInfo, Keyframe, LimitSource, Simulator, TorqueLimit};
+pub use boundary::{
+    BareLoop, InverseDynamics, Plant, PlantError, PlantFactory, PlantOptions, PlantWarning,
+    StepError,
 };
-
-/// Why a plant step failed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum StepError {
-    /// The state became non-finite.
-    #[error("the state became non-finite")]
-    NonFinite,
-    /// MuJoCo raised an instability warning (it then resets its state, so the run cannot go on).
-    #[error("MuJoCo raised {warning} (the simulation became unstable)")]
-    Unstable {
-        /// MuJoCo's name of the warning, e.g. `mjWARN_BADQACC`.
-        warning: &'static str,
-    },
-}
-
-/// An n-joint arm that can be reset, read and stepped. Slices have length [`Plant::dof`]; a
-/// wrong length is a programming error and may panic.
-pub trait Plant: Send {
-    /// The number of joints n.
-    fn dof(&self) -> usize;
-
-    /// Puts the arm at joint positions `q` (rad, or m for slide joints) and velocities `qd`, at
-    /// time 0.
-    fn reset(&mut self, q: &[f64], qd: &[f64]);
-
-    /// Joint positions (rad) and velocities (rad/s).
-    fn state(&self) -> (&[f64], &[f64]);
-
-    /// Advances by one step with actuator torque `tau` (N·m) and the disturbance `d` of Eq. (1)
-    /// (N·m, felt by the arm as −d), both held over the step.
-    ///
-    /// # Errors
-    /// The state became non-finite, or the simulator flagged an instability; the run stops.
-    fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError>;
-
-    /// The step, s.
-    fn dt(&self) -> f64;
-
-    /// Warnings the plant raised since the last reset that did not stop it, as (name, count).
-    fn warnings(&self) -> Vec<(&'static str, u32)> {
-        Vec::new()
-    }
-}
+pub use catalog::{PlantVariant, PLANTS};
+pub use chain_file::{read_chain_file, ChainFileError};
+pub use chain_loader::{chain_description, NotASerialChain};
+pub use mujoco_arm::{
+    load_arm, load_arm_xml, sha256_hex, MujocoArm, BUILTIN_MODEL_NAME, BUILTIN_MODEL_XML,
+};
+pub use mujoco_plant::MujocoPlant;

@@ -1,218 +1,15 @@
-//! The arm as a MuJoCo model: torque through the actuators, the disturbance through `qfrc_applied`.
+//! An arm given as MJCF, loaded once into MuJoCo: [`MujocoArm`], the factory of its plants, with
+//! the plain-data [`ArmInfo`] read from the compiled model.
 
-use std::sync::Arc;
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
 
-use super::{Plant, StepError};
-use crate::mujoco::{Data, JointKind, Model, Warning};
-
-/// Why a compiled model is not an arm the controller can drive; each says what it has instead.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ArmError {
-    /// Not n ≥ 1 hinge or slide joints of one degree of freedom each.
-    #[error(
-        "expected a serial arm of hinge and slide joints only (n >= 1, nq = nv = n), found \
-         {found} joint(s) {kinds:?} with nq = {nq}, nv = {nv}"
-    )]
-    Joints {
-        /// Number of joints.
-        found: usize,
-        /// Their kinds.
-        kinds: Vec<JointKind>,
-        /// Generalised positions.
-        nq: usize,
-        /// Degrees of freedom.
-        nv: usize,
-    },
-    /// The joints do not form one fixed-base chain.
-    #[error(transparent)]
-    NotASerialChain(#[from] super::NotASerialChain),
-    /// Not one actuator per joint.
-    #[error("expected {expected} actuators (one torque motor per joint), found {found}")]
-    ActuatorCount {
-        /// n.
-        expected: usize,
-        /// Actuators in the model.
-        found: usize,
-    },
-    /// An actuator with another transmission than a joint.
-    #[error("actuator '{actuator}' does not act on a joint")]
-    NotOnAJoint {
-        /// Its name.
-        actuator: String,
-    },
-    /// Actuator j does not drive joint j.
-    #[error("actuator '{actuator}' drives joint {joint} but must drive joint {expected}")]
-    WrongJoint {
-        /// Its name.
-        actuator: String,
-        /// The joint it drives.
-        joint: i32,
-        /// The joint it must drive (its own index).
-        expected: usize,
-    },
-    /// Activation dynamics, a bias or a gain other than 1.
-    #[error("actuator '{actuator}' is not a torque motor (<motor>: no dynamics, gain 1, no bias)")]
-    NotAMotor {
-        /// Its name.
-        actuator: String,
-    },
-    /// A gear other than 1.
-    #[error("actuator '{actuator}' has gear {gear} (expected 1)")]
-    Gear {
-        /// Its name.
-        actuator: String,
-        /// Its gear.
-        gear: f64,
-    },
-    /// Torque limits (`ctrlrange`, `forcerange`) that do not hold zero torque inside.
-    #[error(
-        "actuator '{actuator}' limits its torque to [{lower}, {upper}] N·m: expected finite \
-         limits with lower < 0 < upper (a motor that can also apply no torque)"
-    )]
-    BadLimits {
-        /// Its name.
-        actuator: String,
-        /// The lower limit, N·m.
-        lower: f64,
-        /// The upper limit, N·m.
-        upper: f64,
-    },
-}
-
-/// Checks that `model` is an arm the controller can drive: n ≥ 1 hinge or slide joints, one degree
-/// of freedom each (nq = nv = n), in one fixed-base serial chain, and n actuators that are plain
-/// torque motors (joint transmission, no activation dynamics, fixed gain 1, no bias, gear 1; torque
-/// limits, if any, below and above zero), actuator j driving joint j. MuJoCo clamps the torque at
-/// a motor's limits ([`crate::mujoco::ActuatorInfo::torque_range`]).
-///
-/// # Errors
-/// The first thing that is not so, with what the model has instead.
-pub fn check_arm_model(model: &Model) -> Result<(), ArmError> {
-    let kinds = model.joint_kinds();
-    let n = kinds.len();
-    if n == 0
-        || kinds
-            .iter()
-            .any(|k| !matches!(k, JointKind::Hinge | JointKind::Slide))
-        || model.nq() != n
-        || model.nv() != n
-    {
-        return Err(ArmError::Joints {
-            found: n,
-            kinds,
-            nq: model.nq(),
-            nv: model.nv(),
-        });
-    }
-    let acts = model.actuators();
-    if acts.len() != n {
-        return Err(ArmError::ActuatorCount {
-            expected: n,
-            found: acts.len(),
-        });
-    }
-    let dofs = model.joint_dof_addresses();
-    for (j, a) in acts.into_iter().enumerate() {
-        let range = a.torque_range();
-        let actuator = a.name;
-        if !a.joint_transmission {
-            return Err(ArmError::NotOnAJoint { actuator });
-        } else if a.joint as usize != j || dofs[j] != j {
-            return Err(ArmError::WrongJoint {
-                actuator,
-                joint: a.joint,
-                expected: j,
-            });
-        } else if !a.no_dynamics || !a.no_bias || a.fixed_gain != Some(1.0) {
-            return Err(ArmError::NotAMotor { actuator });
-        } else if a.gear != 1.0 {
-            return Err(ArmError::Gear {
-                actuator,
-                gear: a.gear,
-            });
-        } else if let Some([lower, upper]) = range {
-            if !(lower.is_finite() && upper.is_finite() && lower < 0.0 && 0.0 < upper) {
-                return Err(ArmError::BadLimits {
-                    actuator,
-                    lower,
-                    upper,
-                });
-            }
-        }
-    }
-    super::chain_description(model)?;
-    Ok(())
-}
-
-/// The MuJoCo arm. Holds its [`Model`] (which [`check_arm_model`] accepted) through an [`Arc`], so
-/// a plant can be stored, boxed and sent to another thread, and many plants share one model.
-#[derive(Debug)]
-pub struct MujocoPlant {
-    data: Data,
-}
-
-impl MujocoPlant {
-    /// A plant stepping `model`.
-    ///
-    /// # Errors
-    /// `model` does not pass [`check_arm_model`].
-    pub fn new(model: Arc<Model>) -> Result<Self, ArmError> {
-        check_arm_model(&model)?;
-        Ok(MujocoPlant {
-            data: Data::new(model),
-        })
-    }
-
-    /// The MuJoCo state, for checks that need more than q and q̇.
-    pub fn data(&self) -> &Data {
-        &self.data
-    }
-}
-
-impl Plant for MujocoPlant {
-    fn dof(&self) -> usize {
-        self.data.model().nv()
-    }
-
-    fn reset(&mut self, q: &[f64], qd: &[f64]) {
-        self.data.reset();
-        self.data.qpos_mut().copy_from_slice(q);
-        self.data.qvel_mut().copy_from_slice(qd);
-    }
-
-    fn state(&self) -> (&[f64], &[f64]) {
-        (self.data.qpos(), self.data.qvel())
-    }
-
-    fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError> {
-        self.data.ctrl_mut().copy_from_slice(tau);
-        self.set_disturbance(d);
-        self.data.step();
-        if let Some(w) = self.data.warnings().first_instability() {
-            return Err(StepError::Unstable { warning: w.name() });
-        }
-        let (q, qd) = self.state();
-        if q.iter().chain(qd).all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(StepError::NonFinite)
-        }
-    }
-
-    fn dt(&self) -> f64 {
-        self.data.model().timestep()
-    }
-
-    fn warnings(&self) -> Vec<(&'static str, u32)> {
-        Warning::ALL
-            .iter()
-            .zip(self.data.warnings().0)
-            .filter(|(_, n)| *n > 0)
-            .map(|(w, n)| (w.name(), n))
-            .collect()
-    }
-}
+use super::arm_check::{check_arm_model, ModelError};
+use super::arm_info::{ArmInfo, JointInfo, Keyframe, LimitSource, Simulator, TorqueLimit};
+use super::boundary::{BareLoop, InverseDynamics, Plant, PlantError, PlantFactory, PlantOptions};
+use super::mujoco_plant::{MujocoBareLoop, MujocoInverse, MujocoPlant};
+use crate::dynamics::ChainDescription;
+use crate::mujoco::{self, Model, MujocoError};
 
 /// The arm of section 4 (`models/two_link.xml`), built into the program so it runs from anywhere.
 pub const BUILTIN_MODEL_XML: &str = include_str!("../../models/two_link.xml");
@@ -220,22 +17,14 @@ pub const BUILTIN_MODEL_XML: &str = include_str!("../../models/two_link.xml");
 /// How the built-in model is named in messages and in `summary.json`.
 pub const BUILTIN_MODEL_NAME: &str = "builtin:models/two_link.xml";
 
-/// Why a plant model could not be used.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ModelError {
-    /// MuJoCo could not read or compile it.
-    #[error(transparent)]
-    Mujoco(#[from] crate::mujoco::MujocoError),
-    /// It compiled, but it is not a serial torque-driven arm.
-    #[error("{path}: not an arm this controller can drive: {reason}")]
-    NotAnArm {
-        /// The file.
-        path: String,
-        /// What it has instead.
-        #[source]
-        reason: ArmError,
-    },
+/// An MJCF arm loaded into MuJoCo, checked ([`check_arm_model`]) and timed to the control period:
+/// the factory of its plants. Shared read-only by every plant and thread that runs on it.
+#[derive(Debug)]
+pub struct MujocoArm {
+    model: Arc<Model>,
+    /// The same arm without its motors' limits, made on first use.
+    unlimited: OnceLock<Option<Arc<Model>>>,
+    info: ArmInfo,
 }
 
 /// Loads the plant model (`None`: the built-in arm), checks it with [`check_arm_model`], and sets
@@ -243,51 +32,193 @@ pub enum ModelError {
 ///
 /// # Errors
 /// MuJoCo cannot read or compile the file, or it is not an arm ([`check_arm_model`]).
-pub fn load_arm_model(path: Option<&std::path::Path>, dt: f64) -> Result<Arc<Model>, ModelError> {
+pub fn load_arm(path: Option<&Path>, dt: f64) -> Result<MujocoArm, ModelError> {
     match path {
-        Some(p) => checked(Model::from_xml_file(p)?, p.display().to_string(), dt),
+        Some(p) => {
+            let model = Model::from_xml_file(p)?;
+            // MuJoCo read the file; its bytes are read once more for the hash (bounded, as MuJoCo
+            // was: from_xml_file refuses anything larger).
+            let sha = crate::files::read_bounded(p, mujoco::MAX_MODEL_BYTES, "a model file")
+                .ok()
+                .map(|bytes| sha256_hex(&bytes));
+            MujocoArm::new(model, p.display().to_string(), sha, dt)
+        }
         None => load_arm_xml("two_link.xml", BUILTIN_MODEL_XML, BUILTIN_MODEL_NAME, dt),
     }
 }
 
-/// As [`load_arm_model`], for an MJCF document held in memory (a built-in plant): `file_name` is
-/// its name in MuJoCo's virtual file system, `display_name` how messages name it.
+/// As [`load_arm`], for an MJCF document held in memory (a built-in plant): `file_name` is its
+/// name in MuJoCo's virtual file system, `display_name` how messages name it.
 ///
 /// # Errors
-/// As [`load_arm_model`].
-pub(crate) fn load_arm_xml(
+/// As [`load_arm`].
+pub fn load_arm_xml(
     file_name: &str,
     xml: &str,
     display_name: &str,
     dt: f64,
-) -> Result<Arc<Model>, ModelError> {
-    checked(
+) -> Result<MujocoArm, ModelError> {
+    MujocoArm::new(
         Model::from_xml_str(file_name, xml)?,
         display_name.to_string(),
+        Some(sha256_hex(xml.as_bytes())),
         dt,
     )
 }
 
-fn checked(mut model: Model, name: String, dt: f64) -> Result<Arc<Model>, ModelError> {
-    check_arm_model(&model).map_err(|reason| ModelError::NotAnArm { path: name, reason })?;
-    model.set_timestep(dt);
-    Ok(Arc::new(model))
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    use std::fmt::Write as _;
+    let mut out = String::with_capacity(64);
+    for b in Sha256::digest(bytes) {
+        let _ = write!(out, "{b:02x}");
+    }
+    out
 }
 
-impl MujocoPlant {
-    /// MuJoCo's q̈ at the current state for torque `tau` and disturbance `d` (N·m), by `mj_forward`
-    /// without stepping, rad/s².
-    pub fn forward_acceleration(&mut self, tau: &[f64], d: &[f64]) -> &[f64] {
-        self.data.ctrl_mut().copy_from_slice(tau);
-        self.set_disturbance(d);
-        self.data.forward();
-        self.data.qacc()
+impl MujocoArm {
+    fn new(
+        mut model: Model,
+        name: String,
+        sha256: Option<String>,
+        dt: f64,
+    ) -> Result<MujocoArm, ModelError> {
+        let chain = check_arm_model(&model).map_err(|reason| ModelError::NotAnArm {
+            path: name.clone(),
+            reason,
+        })?;
+        model.set_timestep(dt);
+        let info = ArmInfo {
+            name,
+            sha256,
+            simulator: Simulator {
+                name: "MuJoCo".into(),
+                version: mujoco::version_string(),
+            },
+            dt,
+            joints: joints(&model, &chain),
+            keyframes: keyframes(&model),
+            load_warning: model.load_warning().map(str::to_string),
+            chain: Some(chain),
+        };
+        Ok(MujocoArm {
+            model: Arc::new(model),
+            unlimited: OnceLock::new(),
+            info,
+        })
     }
 
-    fn set_disturbance(&mut self, d: &[f64]) {
-        // Eq. (1) puts d on the torque side, τ = M q̈ + C q̇ + G + d, so the arm feels −d.
-        for (applied, d) in self.data.qfrc_applied_mut().iter_mut().zip(d) {
-            *applied = -d;
+    /// The compiled model.
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    /// The model plants are made from: the arm's own, or its copy without motor limits.
+    fn model_for(&self, options: PlantOptions) -> Result<Arc<Model>, PlantError> {
+        if options.motor_limits {
+            return Ok(Arc::clone(&self.model));
         }
+        self.unlimited
+            .get_or_init(|| self.model.without_actuator_limits().ok().map(Arc::new))
+            .clone()
+            .ok_or_else(|| {
+                self.simulator_error(MujocoError::OutOfMemory {
+                    what: "a copy of the model",
+                })
+            })
+    }
+
+    fn simulator_error(&self, e: MujocoError) -> PlantError {
+        PlantError::Simulator {
+            arm: self.info.name.clone(),
+            source: Box::new(e),
+        }
+    }
+}
+
+/// Every joint with its name, kind, range and its motor's limits (actuator j drives joint j: the
+/// arm check made sure of it).
+fn joints(model: &Model, chain: &ChainDescription) -> Vec<JointInfo> {
+    let names = model.joint_names();
+    let ranges = model.joint_ranges();
+    let actuators = model.actuators();
+    chain
+        .bodies
+        .iter()
+        .filter_map(|b| b.joint.as_ref())
+        .enumerate()
+        .map(|(j, joint)| {
+            let torque_limit = match actuators.get(j).map(|a| (a.ctrl_range, a.force_range)) {
+                Some((Some(_), Some(_))) => LimitSource::CtrlrangeAndForcerange,
+                Some((Some(_), None)) => LimitSource::Ctrlrange,
+                Some((None, Some(_))) => LimitSource::Forcerange,
+                _ => LimitSource::None,
+            };
+            JointInfo {
+                name: names[j].clone(),
+                kind: joint.kind,
+                range: ranges[j],
+                torque_limit: TorqueLimit {
+                    range: actuators.get(j).and_then(|a| a.torque_range()),
+                    source: torque_limit,
+                },
+            }
+        })
+        .collect()
+}
+
+/// The model's keyframes as joint positions and velocities (nq = nv = n for an arm).
+fn keyframes(model: &Model) -> Vec<Keyframe> {
+    model
+        .keyframes()
+        .into_iter()
+        .map(|k| Keyframe {
+            name: k.name,
+            q: k.qpos,
+            qd: k.qvel,
+        })
+        .collect()
+}
+
+impl PlantFactory for MujocoArm {
+    fn info(&self) -> &ArmInfo {
+        &self.info
+    }
+
+    fn plant(&self, options: PlantOptions) -> Result<Box<dyn Plant>, PlantError> {
+        let plant = MujocoPlant::of_checked(self.model_for(options)?)
+            .map_err(|e| self.simulator_error(e))?;
+        Ok(Box::new(plant))
+    }
+
+    fn inverse_dynamics(&self) -> Result<Box<dyn InverseDynamics>, PlantError> {
+        let inverse =
+            MujocoInverse::new(Arc::clone(&self.model)).map_err(|e| self.simulator_error(e))?;
+        Ok(Box::new(inverse))
+    }
+
+    fn bare_loop(&self) -> Result<Box<dyn BareLoop>, PlantError> {
+        let bare =
+            MujocoBareLoop::new(Arc::clone(&self.model)).map_err(|e| self.simulator_error(e))?;
+        Ok(Box::new(bare))
+    }
+
+    fn mujoco_model(&self) -> Option<&Arc<Model>> {
+        Some(&self.model)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sha256_hex;
+
+    /// The FIPS 180-2 test vector.
+    #[test]
+    fn sha256_of_abc() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
     }
 }

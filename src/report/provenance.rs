@@ -2,12 +2,12 @@
 //! Written into every `summary.json`, so that two results that differ can be traced to what
 //! differed (a rebuilt binary, an edited model, another CPU).
 
-use std::path::Path;
 use std::sync::OnceLock;
 
 use serde::Serialize;
 
-use crate::plant::BUILTIN_MODEL_XML;
+use crate::plant::ArmInfo;
+use crate::scenario::Nominal;
 
 /// The `provenance` object of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -35,38 +35,20 @@ pub struct Provenance {
 }
 
 impl Provenance {
-    /// The provenance of a run of the plant `plant` (`None`: the built-in arm) with the nominal
-    /// model file `nominal`, on this machine.
-    pub fn collect(plant: Option<&Path>, nominal: Option<&Path>) -> Provenance {
+    /// The provenance of a run on the arm `plant` with the controller's model `nominal`, on
+    /// this machine.
+    pub fn collect(plant: &ArmInfo, nominal: Option<&Nominal>) -> Provenance {
         Provenance {
             mj_ilc_version: env!("CARGO_PKG_VERSION"),
             git_commit: option_env!("MJ_ILC_GIT_COMMIT").filter(|c| !c.is_empty()),
             mujoco_version: crate::mujoco::version_string(),
-            plant_model_sha256: match plant {
-                Some(p) => file_sha256(p),
-                None => Some(sha256_hex(BUILTIN_MODEL_XML.as_bytes())),
-            },
-            nominal_model_sha256: nominal.and_then(file_sha256),
+            plant_model_sha256: plant.sha256.clone(),
+            nominal_model_sha256: nominal.and_then(|n| n.sha256()).map(str::to_string),
             cpu_model: cpu_model().clone(),
             cpu_vector_extensions: cpu_vector_extensions(),
             compiled_vector_extensions: compiled_vector_extensions(),
         }
     }
-}
-
-/// SHA-256 of `bytes`, lower-case hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::{Digest, Sha256};
-    use std::fmt::Write as _;
-    let mut out = String::with_capacity(64);
-    for b in Sha256::digest(bytes) {
-        let _ = write!(out, "{b:02x}");
-    }
-    out
-}
-
-fn file_sha256(path: &Path) -> Option<String> {
-    std::fs::read(path).ok().map(|b| sha256_hex(&b))
 }
 
 fn cpu_model() -> &'static Option<String> {
@@ -118,18 +100,4 @@ fn compiled_vector_extensions() -> Vec<&'static str> {
         ("neon", cfg!(target_feature = "neon")),
     ];
     compiled.iter().filter(|c| c.1).map(|c| c.0).collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The FIPS 180-2 test vector.
-    #[test]
-    fn sha256_of_abc() {
-        assert_eq!(
-            sha256_hex(b"abc"),
-            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
-        );
-    }
 }

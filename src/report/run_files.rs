@@ -4,19 +4,18 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::Instant;
 
 use rayon::prelude::*;
 
 use super::html::{self, Page, PageFigure, PageVideo};
-use super::motion::{self, MotionError, MotionOptions, Replay};
 use super::plots::{self, RunData};
 use super::trace_csv::write_trace_csv;
+use super::video::MotionOptions;
 use super::{write_json, write_text, OutputError, Summary};
 use crate::dynamics::NominalModel;
-use crate::experiment::JointSeries;
-use crate::experiment::{IterationStats, Trace};
-use crate::mujoco::Model;
+use crate::experiment::{IterationStats, JointSeries, Trace};
+use crate::plant::PlantFactory;
+use crate::scenario::Nominal;
 
 /// What a run writes besides `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,8 +46,8 @@ pub struct RunFiles {
     /// File names of the `--trace-every` traces written so far.
     extra_traces: Vec<String>,
     error: Option<OutputError>,
-    /// The plant's model and how to draw it, when the run's motion is to be shown.
-    video: Option<(Arc<Model>, MotionOptions)>,
+    /// The plant's arm and how to draw it, when the run's motion is to be shown.
+    video: Option<(Arc<dyn PlantFactory>, MotionOptions)>,
 }
 
 /// File name of the video of the first and the last iteration.
@@ -102,11 +101,12 @@ impl RunFiles {
     }
 
     /// Also writes `motion.webm` (the first and the last iteration side by side, each over its
-    /// ghost q_d) and `arm_k<N>.png` (a still of the last), drawn from `plant`, the model the
-    /// plant was simulated with; the page shows them. If this machine cannot render or encode,
-    /// the video is skipped (see [`Written::video`]) and the rest is written.
-    pub fn with_video(mut self, plant: Arc<Model>, options: MotionOptions) -> Self {
-        self.video = Some((plant, options));
+    /// ghost q_d) and `arm_k<N>.png` (a still of the last), drawn from `arm`, the arm the plant
+    /// was made from; the page shows them. If this machine cannot render or encode, or the plant
+    /// is not one MuJoCo can draw, the video is skipped (see [`Written::video`]) and the rest is
+    /// written.
+    pub fn with_video(mut self, arm: Arc<dyn PlantFactory>, options: MotionOptions) -> Self {
+        self.video = Some((arm, options));
         self
     }
 
@@ -133,7 +133,8 @@ impl RunFiles {
 
     /// Writes `summary.json`, `trace_k1.csv`, `trace_kN.csv` (the last iteration run), the
     /// figures unless skipped, and `index.html`; returns every path written, in order.
-    /// `label` names the scenario in titles; `nominal` is the controller's model.
+    /// `label` names the scenario in titles; `nominal` is the controller's model (its G is drawn
+    /// beside d̂; `None` leaves it out).
     ///
     /// # Errors
     /// A file cannot be written (the first failure of a trace written during the run, if any).
@@ -141,7 +142,7 @@ impl RunFiles {
         mut self,
         summary: &Summary<'_>,
         label: &str,
-        nominal: &mut dyn NominalModel,
+        nominal: Option<&Nominal>,
     ) -> Result<Written, OutputError> {
         if let Some(e) = self.error.take() {
             return Err(e);
@@ -149,14 +150,14 @@ impl RunFiles {
         let summary_path = self.dir.join("summary.json");
         write_json(&summary_path, summary)?;
         let mut written = vec![summary_path];
-        let Some(first) = &self.first else {
+        let Some(first) = self.first.take() else {
             return Ok(Written {
                 files: written,
                 video: None,
             });
         };
         let mut trace_names = vec!["trace_k1.csv".to_string(), "trace_kN.csv".to_string()];
-        for (name, trace) in trace_names.iter().zip([first, &self.last]) {
+        for (name, trace) in trace_names.iter().zip([&first, &self.last]) {
             let path = self.dir.join(name);
             write_trace_csv(&path, trace)?;
             written.push(path);
@@ -164,44 +165,31 @@ impl RunFiles {
         written.extend(self.extra_traces.iter().map(|n| self.dir.join(n)));
         trace_names.append(&mut self.extra_traces);
 
-        let mut page_figures = Vec::new();
         // The controller's model is not shared between threads: its part comes first.
-        let gravity = if self.options.plots {
-            gravity_along(nominal, &self.last)
-        } else {
-            JointSeries::default()
+        let gravity = match nominal.and_then(|n| n.model().ok()) {
+            Some(mut model) if self.options.plots => gravity_along(model.as_mut(), &self.last),
+            _ => JointSeries::default(),
         };
-        let draw_figures = || -> Result<Vec<(String, [PathBuf; 2])>, OutputError> {
-            if !self.options.plots {
-                return Ok(Vec::new());
-            }
-            let data = RunData {
-                label,
-                first,
-                last: &self.last,
-                last_k: self.last_k,
-                iterations: summary.iterations,
-                gravity: &gravity,
-                torque_limits: summary.torque_limits,
-            };
-            let figures = plots::figures(&data);
-            let drawn: Result<Vec<[PathBuf; 2]>, OutputError> = figures
-                .par_iter()
-                .map(|f| plots::write_figure(&self.dir, f))
-                .collect();
-            Ok(figures
-                .iter()
-                .map(|f| f.title.clone())
-                .zip(drawn?)
-                .collect())
+        let data = RunData {
+            label,
+            first: &first,
+            last: &self.last,
+            last_k: self.last_k,
+            iterations: summary.iterations,
+            gravity: &gravity,
+            torque_limits: summary.torque_limits,
         };
-        // The video renders on one thread while the figures draw on the others.
-        let (figures, video) = rayon::join(draw_figures, || {
-            self.video
-                .as_ref()
-                .map(|(model, options)| self.write_motion(first, model, options))
-                .transpose()
-        });
+        // The video renders on a thread of its own while the figures draw on the others.
+        let (figures, video) = rayon::join(
+            || self.draw_figures(&data),
+            || {
+                self.video
+                    .as_ref()
+                    .map(|(arm, options)| self.write_motion(&first, arm.as_ref(), options))
+                    .transpose()
+            },
+        );
+        let mut page_figures = Vec::new();
         for (caption, [png, svg]) in figures? {
             page_figures.push(PageFigure {
                 png: file_name(&png),
@@ -211,36 +199,13 @@ impl RunFiles {
             written.extend([png, svg]);
         }
         let video = video?;
-        match &video {
-            Some(VideoOutcome::Written { still, .. }) => {
-                written.extend([self.dir.join(VIDEO_FILE), self.dir.join(still)]);
-            }
-            Some(VideoOutcome::Skipped {
-                still: Some(still), ..
-            }) => written.push(self.dir.join(still)),
-            _ => {}
-        }
-        let page_video = video.as_ref().map(|v| match v {
-            VideoOutcome::Written {
-                duration, still, ..
-            } => PageVideo::Written {
-                file: VIDEO_FILE.to_string(),
-                still: still.clone(),
-                duration: *duration,
-                last_k: self.last_k,
-            },
-            VideoOutcome::Skipped { reason, still } => PageVideo::Skipped {
-                reason: reason.clone(),
-                still: still.clone(),
-            },
-        });
-
+        written.extend(video.iter().flat_map(|v| v.files(&self.dir)));
         let page = Page {
             label,
             figures: &page_figures,
             plots_skipped: !self.options.plots,
             traces: &trace_names,
-            video: page_video,
+            video: video.as_ref().map(|v| v.page(self.last_k)),
         };
         let index = self.dir.join("index.html");
         write_text(&index, &html::render(summary, &page))?;
@@ -251,15 +216,44 @@ impl RunFiles {
         })
     }
 
+    /// Every figure of the run (none if the plots are off), each with its caption and its PNG
+    /// and SVG.
+    fn draw_figures(&self, data: &RunData<'_>) -> Result<Vec<(String, [PathBuf; 2])>, OutputError> {
+        if !self.options.plots {
+            return Ok(Vec::new());
+        }
+        let figures = plots::figures(data);
+        let drawn: Result<Vec<[PathBuf; 2]>, OutputError> = figures
+            .par_iter()
+            .map(|f| plots::write_figure(&self.dir, f))
+            .collect();
+        Ok(figures
+            .iter()
+            .map(|f| f.title.clone())
+            .zip(drawn?)
+            .collect())
+    }
+
     /// Renders `motion.webm` (the first and the last iteration) and the still of the last;
     /// a machine that cannot render or encode gives [`VideoOutcome::Skipped`].
+    #[cfg(feature = "render")]
     fn write_motion(
         &self,
         first: &Trace,
-        model: &Arc<Model>,
+        arm: &dyn PlantFactory,
         options: &MotionOptions,
     ) -> Result<VideoOutcome, OutputError> {
-        let started = Instant::now();
+        use super::video::{self, MotionError, Replay};
+        let started = std::time::Instant::now();
+        let Some(model) = arm.mujoco_model() else {
+            return Ok(VideoOutcome::Skipped {
+                reason: format!(
+                    "the plant {} is not MuJoCo's: there is no model to draw",
+                    arm.info().name
+                ),
+                still: None,
+            });
+        };
         let last_title = format!("last iteration, k = {}", self.last_k);
         let replays = [
             Replay::of_trace("first iteration, k = 1", first),
@@ -273,7 +267,7 @@ impl RunFiles {
         };
         // The still needs only the renderer, the video ffmpeg as well: without ffmpeg the page
         // still shows the still.
-        match motion::write_still(model, &replays[1], &self.dir.join(&still), options) {
+        match video::write_still(model, &replays[1], &self.dir.join(&still), options) {
             Ok(()) => {}
             Err(e) if e.is_unavailable() => {
                 return Ok(VideoOutcome::Skipped {
@@ -283,7 +277,7 @@ impl RunFiles {
             }
             Err(e) => return Err(failed(self.dir.join(&still), e)),
         }
-        match motion::write_video(model, &replays, &video_path, options) {
+        match video::write_video(model, &replays, &video_path, options) {
             Ok(info) => Ok(VideoOutcome::Written {
                 frames: info.frames,
                 duration: info.duration,
@@ -295,6 +289,51 @@ impl RunFiles {
                 still: Some(still),
             }),
             Err(e) => Err(failed(video_path, e)),
+        }
+    }
+
+    /// Without the `render` feature there is no renderer: the video is skipped, and says why.
+    #[cfg(not(feature = "render"))]
+    fn write_motion(
+        &self,
+        _: &Trace,
+        _: &dyn PlantFactory,
+        _: &MotionOptions,
+    ) -> Result<VideoOutcome, OutputError> {
+        Ok(VideoOutcome::Skipped {
+            reason: super::video::MotionError::NoRenderer.to_string(),
+            still: None,
+        })
+    }
+}
+
+impl VideoOutcome {
+    /// The files it wrote in `dir`.
+    fn files(&self, dir: &Path) -> Vec<PathBuf> {
+        match self {
+            VideoOutcome::Written { still, .. } => vec![dir.join(VIDEO_FILE), dir.join(still)],
+            VideoOutcome::Skipped {
+                still: Some(still), ..
+            } => vec![dir.join(still)],
+            VideoOutcome::Skipped { still: None, .. } => Vec::new(),
+        }
+    }
+
+    /// How the page shows it, for a last iteration `last_k`.
+    fn page(&self, last_k: usize) -> PageVideo {
+        match self {
+            VideoOutcome::Written {
+                duration, still, ..
+            } => PageVideo::Written {
+                file: VIDEO_FILE.to_string(),
+                still: still.clone(),
+                duration: *duration,
+                last_k,
+            },
+            VideoOutcome::Skipped { reason, still } => PageVideo::Skipped {
+                reason: reason.clone(),
+                still: still.clone(),
+            },
         }
     }
 }

@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::PerJoint;
+use super::per_joint::PerJoint;
 use crate::control::AntiWindup;
 
 /// The name of a law, without its parameters: what a flag (`--law`) or a table names. Its names

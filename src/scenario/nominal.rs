@@ -1,14 +1,18 @@
-//! The controller's nominal model, built from the scenario's `nominal` object and the plant.
+//! The controller's nominal model, decided once from the scenario's `nominal` object and the arm:
+//! the one place where "no `nominal.model` and two hinge joints mean the paper's closed form"
+//! is written.
 
 use std::path::{Path, PathBuf};
 
-use super::Scenario;
-use crate::dynamics::{ChainDescription, JointKind, NominalModel, RigidBodyModel};
-use crate::mujoco::{self, Model};
-use crate::plant::chain_description;
+use super::spec::NominalSpec;
+use crate::dynamics::{ChainDescription, JointKind, NominalModel, RigidBodyModel, TwoLinkArm};
+use crate::plant::{read_chain_file, sha256_hex, ArmInfo};
 
 /// The error a [`NominalError`] wraps.
 type BoxedError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Largest nominal model file hashed for provenance, bytes (the size MuJoCo loads at most).
+const MAX_NOMINAL_BYTES: u64 = 16 << 20;
 
 /// Why the nominal model could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -23,12 +27,21 @@ pub enum NominalError {
         #[source]
         source: BoxedError,
     },
-    /// The plant's chain could not be read as the exact nominal model.
+    /// The plant's chain could not be made the exact nominal model.
     #[error("the plant as its own nominal model: {source}")]
     Plant {
         /// What was wrong: the chain's or the rigid-body model's error.
         #[source]
         source: BoxedError,
+    },
+    /// The plant does not describe its chain, and the scenario names no nominal model.
+    #[error(
+        "the plant {arm} does not describe its rigid-body chain, so it cannot be its own nominal \
+         model: give nominal.model"
+    )]
+    NoChain {
+        /// The arm's name.
+        arm: String,
     },
     /// The nominal model does not have the plant's joints.
     #[error("nominal.model: {path}: {what}")]
@@ -40,77 +53,120 @@ pub enum NominalError {
     },
 }
 
-impl Scenario {
-    /// The controller's model for a plant of `plant`'s joints: the file of `nominal.model` if
-    /// given (MJCF, or a `.json` chain description); else the paper's closed-form model for a
-    /// plant of two hinge joints; else the plant's own chain (the exact-model case).
+/// Which model the controller holds.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Nominal {
+    /// The paper's closed-form two-link arm with the scenario's m1, m2, l1, l2, g.
+    ClosedForm(TwoLinkArm),
+    /// The rigid-body model of the chain in the scenario's `nominal.model` file.
+    File {
+        /// The file.
+        path: PathBuf,
+        /// SHA-256 of its bytes, lower-case hex (`None` if it could not be read again).
+        sha256: Option<String>,
+        /// Its chain.
+        chain: ChainDescription,
+    },
+    /// The rigid-body model of the plant's own chain: the exact-model case.
+    PlantChain(ChainDescription),
+}
+
+impl Nominal {
+    /// The controller's model for `spec` on `arm`: the file of `nominal.model` if given (MJCF,
+    /// or a `.json` chain description, with the plant's joints in order); else the paper's closed
+    /// form for a plant of two hinge joints; else the plant's own chain.
     ///
     /// # Errors
     /// A nominal file that cannot be read or is not a serial chain, or whose joints differ in
-    /// number or type from the plant's.
-    pub fn nominal_model(&self, plant: &Model) -> Result<Box<dyn NominalModel>, NominalError> {
-        let plant_kinds: Vec<mujoco::JointKind> = plant.joint_kinds();
-        let two_hinges = plant_kinds == [mujoco::JointKind::Hinge; 2];
-        let desc = match &self.nominal.model {
-            None if two_hinges => return Ok(Box::new(self.nominal.params())),
-            None => chain_description(plant).map_err(|e| NominalError::Plant {
-                source: Box::new(e),
-            })?,
+    /// number or type from the plant's; a plant without a chain description and no file.
+    pub fn resolve(spec: &NominalSpec, arm: &ArmInfo) -> Result<Nominal, NominalError> {
+        let plant_kinds = arm.joint_kinds();
+        match &spec.model {
             Some(path) => {
-                let desc = read_description(path)?;
-                check_joints(path, &desc, &plant_kinds)?;
-                desc
+                let chain = read_chain_file(path).map_err(|e| NominalError::Unreadable {
+                    path: path.clone(),
+                    source: Box::new(e),
+                })?;
+                check_joints(path, &chain, &plant_kinds)?;
+                let sha256 = crate::files::read_bounded(path, MAX_NOMINAL_BYTES, "a model file")
+                    .ok()
+                    .map(|bytes| sha256_hex(&bytes));
+                Ok(Nominal::File {
+                    path: path.clone(),
+                    sha256,
+                    chain,
+                })
             }
-        };
-        let model = RigidBodyModel::new(&desc).map_err(|e| match &self.nominal.model {
-            Some(path) => NominalError::Unreadable {
-                path: path.clone(),
-                source: Box::new(e),
+            None if plant_kinds == [JointKind::Hinge; 2] => Ok(Nominal::ClosedForm(spec.params())),
+            None => match &arm.chain {
+                Some(chain) => Ok(Nominal::PlantChain(chain.clone())),
+                None => Err(NominalError::NoChain {
+                    arm: arm.name.clone(),
+                }),
             },
-            None => NominalError::Plant {
-                source: Box::new(e),
-            },
-        })?;
-        Ok(Box::new(model))
+        }
     }
-}
 
-/// The chain of a nominal MJCF file, or of a JSON description (by its `.json` extension).
-fn read_description(path: &Path) -> Result<ChainDescription, NominalError> {
-    let unreadable = |source: BoxedError| NominalError::Unreadable {
-        path: path.to_path_buf(),
-        source,
-    };
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-    {
-        return ChainDescription::from_json_file(path).map_err(|e| unreadable(Box::new(e)));
+    /// A new instance of the model.
+    ///
+    /// # Errors
+    /// The chain does not make a rigid-body model.
+    pub fn model(&self) -> Result<Box<dyn NominalModel>, NominalError> {
+        match self {
+            Nominal::ClosedForm(arm) => Ok(Box::new(*arm)),
+            Nominal::File { path, chain, .. } => RigidBodyModel::new(chain)
+                .map(|m| Box::new(m) as Box<dyn NominalModel>)
+                .map_err(|e| NominalError::Unreadable {
+                    path: path.clone(),
+                    source: Box::new(e),
+                }),
+            Nominal::PlantChain(chain) => RigidBodyModel::new(chain)
+                .map(|m| Box::new(m) as Box<dyn NominalModel>)
+                .map_err(|e| NominalError::Plant {
+                    source: Box::new(e),
+                }),
+        }
     }
-    let model = Model::from_xml_file(path).map_err(|e| unreadable(Box::new(e)))?;
-    chain_description(&model).map_err(|e| unreadable(Box::new(e)))
+
+    /// The file it was read from, if any.
+    pub fn file(&self) -> Option<&Path> {
+        match self {
+            Nominal::File { path, .. } => Some(path),
+            _ => None,
+        }
+    }
+
+    /// SHA-256 of its file, if it has one that could be read.
+    pub fn sha256(&self) -> Option<&str> {
+        match self {
+            Nominal::File { sha256, .. } => sha256.as_deref(),
+            _ => None,
+        }
+    }
 }
 
 /// The nominal chain must have the plant's joints, in order, of the same types.
 fn check_joints(
     path: &Path,
-    desc: &ChainDescription,
-    plant: &[mujoco::JointKind],
+    chain: &ChainDescription,
+    plant: &[JointKind],
 ) -> Result<(), NominalError> {
-    let nominal: Vec<JointKind> = desc
+    let nominal: Vec<JointKind> = chain
         .bodies
         .iter()
         .filter_map(|b| b.joint.as_ref().map(|j| j.kind))
         .collect();
-    let name = |k: &mujoco::JointKind| format!("{k:?}").to_lowercase();
-    let plant_names: Vec<String> = plant.iter().map(name).collect();
-    let nominal_names: Vec<String> = nominal
-        .iter()
-        .map(|k| format!("{k:?}").to_lowercase())
-        .collect();
-    if plant_names == nominal_names {
+    if nominal == plant {
         return Ok(());
     }
+    let names = |kinds: &[JointKind]| -> Vec<String> {
+        kinds
+            .iter()
+            .map(|k| format!("{k:?}").to_lowercase())
+            .collect()
+    };
+    let (nominal_names, plant_names) = (names(&nominal), names(plant));
     Err(NominalError::Mismatch {
         path: path.to_path_buf(),
         what: format!(

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::InvalidValue;
+use super::error::InvalidValue;
 
 /// A number for every joint (`3`), or one number per joint (`[3, 3, 1.5]`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,7 +59,7 @@ impl PerJoint {
     ) -> Result<(), InvalidValue> {
         let bad = |key: String, v: f64| InvalidValue {
             key,
-            value: crate::text::number(v),
+            value: crate::format::number(v),
             expected: expected.to_string(),
         };
         match self {

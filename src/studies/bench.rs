@@ -3,16 +3,14 @@
 //! plant, and the loop with the d̂ check at every iteration; the median and the fastest of
 //! repeated runs. Measured and reported, never asserted in tests.
 
-use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::experiment::{self, RunError, RunOutcome, Trace};
-use crate::mujoco::{Data, Model};
-use crate::plant::{AnalyticPlant, MujocoPlant, Plant};
+use super::checked_run::{self, DhatCheck, RunError};
+use crate::experiment::{self, RunOutcome, Trace};
+use crate::plant::{AnalyticPlant, PlantError, PlantFactory};
 use crate::scenario::ValidScenario;
-use crate::study::{self, DhatCheck};
 
 /// Wall times of repeated whole runs of one measurement, s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -48,16 +46,17 @@ pub struct LoopBench {
     pub joints: usize,
     /// Runs of each measurement.
     pub repeat: usize,
-    /// `mj_step` alone on the plant model for as many steps (inputs set once, nothing read).
+    /// The simulator stepping alone on the plant model for as many steps (`mj_step` for MuJoCo;
+    /// inputs set once, nothing read).
     pub bare_mj_step: Timing,
-    /// The co-simulation on the MuJoCo plant.
+    /// The co-simulation on the plant.
     pub mujoco: Timing,
-    /// The run as the main job makes it: [`study::run`] with the default [`DhatCheck`], keeping
-    /// the latest trace (writing the files not included).
+    /// The run as the main job makes it: [`checked_run::run`] with the default [`DhatCheck`],
+    /// keeping the latest trace (writing the files not included).
     pub default_run: Timing,
     /// The loop on the analytic RK4 plant with the nominal model's physics.
     pub analytic: Timing,
-    /// The MuJoCo loop with the d̂ check at every iteration (`mj_inverse` per sample).
+    /// The loop with the d̂ check at every iteration (`mj_inverse` per sample).
     pub checked: Timing,
 }
 
@@ -94,6 +93,9 @@ pub enum BenchError {
     /// A run could not start.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// The plant has no bare stepping loop to measure the co-simulation against.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
     /// The scenario diverges, so its runs do not measure the loop.
     #[error("the benchmark scenario diverged in iteration {k}")]
     Diverged {
@@ -106,71 +108,83 @@ pub enum BenchError {
 /// typos (each repetition is a whole run).
 pub const MAX_REPEAT: usize = 10_000;
 
-/// Measures `scenario` on `model`, `repeat` runs of each; the bare loop and the runs on the
-/// MuJoCo plant alternate, so a change of the machine's load during the measurement falls on all
-/// of them alike.
+/// Measures `scenario` on plants of `arm`, `repeat` runs of each; the bare loop and the runs on
+/// the plant alternate, so a change of the machine's load during the measurement falls on all of
+/// them alike.
 ///
 /// # Errors
-/// `repeat` 0; the scenario does not fit the plant or diverges.
+/// `repeat` 0; the scenario does not fit the plant or diverges; the plant has no bare loop.
 ///
 /// ```
 /// use mj_ilc::{plant, scenario::Scenario, studies::bench};
 ///
 /// let s = Scenario { iterations: 1, ..Default::default() }.validate()?;
-/// let model = plant::load_arm_model(None, s.dt)?;
-/// let speeds = bench::loop_speeds(&s, &model, 1)?;
+/// let arm = plant::load_arm(None, s.dt)?;
+/// let speeds = bench::loop_speeds(&s, &arm, 1)?;
 /// assert!(speeds.ratio() > 0.0); // co-simulation time over the bare mj_step loop's
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn loop_speeds(
     scenario: &ValidScenario,
-    model: &Arc<Model>,
+    arm: &dyn PlantFactory,
     repeat: usize,
 ) -> Result<LoopBench, BenchError> {
     if repeat == 0 || repeat > MAX_REPEAT {
         return Err(BenchError::BadRepeat { repeat });
     }
+    let mut bare_loop = arm.bare_loop()?;
     let mut times: [Vec<f64>; 4] = Default::default();
-    let [bare, mujoco, default_run, checked] = &mut times;
+    let [bare, coupled, default_run, checked] = &mut times;
     for _ in 0..repeat {
         bare.push(timed(|| {
-            bare_mj_step_loop(model, scenario);
+            bare_loop.run(scenario.iterations, scenario.steps());
             Ok(())
         })?);
-        mujoco.push(timed(|| {
-            let mut plant = MujocoPlant::new(Arc::clone(model)).map_err(RunError::from)?;
-            loop_on(&mut plant, scenario, model)
+        coupled.push(timed(|| {
+            completed(checked_run::run_outcome(scenario, arm, &mut |_, _| {})?)
         })?);
         default_run.push(timed(|| {
             // What the main job does besides: it keeps the latest trace for its files.
             let mut last = Trace::default();
-            let study = study::run(scenario, model, DhatCheck::default(), &mut |_, trace| {
-                last.copy_from(trace);
-            })?;
+            let run =
+                checked_run::run_scenario(scenario, arm, DhatCheck::default(), &mut |_, trace| {
+                    last.copy_from(trace);
+                })?;
             std::hint::black_box(&last);
-            completed(study.outcome)
+            completed(run.outcome)
         })?);
         checked.push(timed(|| {
-            completed(study::run(scenario, model, DhatCheck::Every, &mut |_, _| {})?.outcome)
+            let run = checked_run::run_scenario(scenario, arm, DhatCheck::Every, &mut |_, _| {})?;
+            completed(run.outcome)
         })?);
     }
-    let [bare, mujoco, default_run, checked] = times.map(Timing::of);
+    let [bare, coupled, default_run, checked] = times.map(Timing::of);
     let analytic = timings(repeat, || {
-        let physics = scenario.nominal_model(model).map_err(RunError::from)?;
-        loop_on(
-            &mut AnalyticPlant::new(physics, scenario.dt),
-            scenario,
-            model,
+        let mut plan = scenario.plan(arm.info()).map_err(RunError::from)?;
+        let physics = plan.nominal.try_clone_box().ok_or_else(|| {
+            RunError::Plant(PlantError::Unsupported {
+                arm: "the nominal model".into(),
+                capability: "copies of itself",
+            })
+        })?;
+        let mut plant = AnalyticPlant::new(physics, scenario.dt);
+        let outcome = experiment::run(
+            &mut plant,
+            &mut plan.controller,
+            &plan.setup,
+            &mut |_, _| {},
         )
+        .map_err(RunError::from)?;
+        completed(outcome)
     })?;
     Ok(LoopBench {
         iterations: scenario.iterations,
         steps: scenario.steps(),
         dt: scenario.dt,
-        joints: model.nv(),
+        joints: arm.info().dof(),
         repeat,
         bare_mj_step: bare,
-        mujoco,
+        mujoco: coupled,
         default_run,
         analytic,
         checked,
@@ -191,38 +205,10 @@ fn timings(
     Ok(Timing::of(times?))
 }
 
-fn loop_on(
-    plant: &mut dyn Plant,
-    scenario: &ValidScenario,
-    model: &Model,
-) -> Result<(), BenchError> {
-    let nominal = scenario.nominal_model(model).map_err(RunError::from)?;
-    let mut controller = scenario.controller(nominal).map_err(RunError::from)?;
-    let setup = scenario.setup(plant.dof()).map_err(RunError::from)?;
-    let outcome =
-        experiment::run(plant, &mut controller, &setup, &mut |_, _| {}).map_err(RunError::from)?;
-    completed(outcome)
-}
-
 /// A diverged run measures nothing.
 fn completed(outcome: RunOutcome) -> Result<(), BenchError> {
     match outcome.divergence {
         Some(d) => Err(BenchError::Diverged { k: d.k }),
         None => Ok(()),
     }
-}
-
-/// `mj_step` on the plant model for as many steps as the co-simulation takes, with the inputs the
-/// loop writes (ctrl and qfrc_applied) set once and nothing read back: what MuJoCo alone costs.
-fn bare_mj_step_loop(model: &Arc<Model>, scenario: &ValidScenario) {
-    let mut data = Data::new(Arc::clone(model));
-    for _ in 0..scenario.iterations {
-        data.reset();
-        data.ctrl_mut().fill(0.0);
-        data.qfrc_applied_mut().fill(0.0);
-        for _ in 0..scenario.steps() {
-            data.step();
-        }
-    }
-    std::hint::black_box(data.qpos());
 }

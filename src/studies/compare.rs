@@ -3,12 +3,10 @@
 
 use serde::Serialize;
 
-use std::sync::Arc;
-
+use super::checked_run::{self, RunError};
 use crate::experiment::Status;
-use crate::mujoco::Model;
-use crate::scenario::{Law, Learning, NormOptimalSpec, ValidScenario};
-use crate::study::{self, RunError};
+use crate::plant::PlantFactory;
+use crate::scenario::{Law, Learning, Nominal, NormOptimalSpec, ValidScenario};
 
 /// The iterations whose RMS error the comparison reports.
 pub const CHECKPOINTS: [usize; 6] = [1, 5, 10, 20, 100, 1000];
@@ -144,13 +142,20 @@ pub struct Row {
     pub saturated_last: u32,
 }
 
-/// Runs `variant` on `base` (whose `learning` it replaces) against `model`.
+/// Runs `variant` on `base` (whose `learning` it replaces) on a plant of `arm`, with the
+/// controller's model `nominal`.
 ///
 /// # Errors
-/// The scenario does not fit the plant ([`crate::study::pieces`]).
-pub fn run(base: &ValidScenario, model: &Arc<Model>, variant: &Variant) -> Result<Row, RunError> {
+/// The scenario does not fit the plant.
+pub fn run(
+    base: &ValidScenario,
+    arm: &dyn PlantFactory,
+    nominal: &Nominal,
+    variant: &Variant,
+) -> Result<Row, RunError> {
     let scenario = base.with(|s| s.learning = variant.learning.clone())?;
-    let outcome = study::run_outcome(&scenario, model, &mut |_, _| {})?;
+    let plan = scenario.plan_with(arm.info(), nominal)?;
+    let outcome = checked_run::outcome_of(plan, arm, &mut |_, _| {})?;
     let rms: Vec<f64> = outcome.iterations.iter().map(|s| s.rms_error).collect();
     Ok(Row {
         variant: variant.clone(),
@@ -183,18 +188,18 @@ pub struct Comparison {
     pub laws: Vec<Row>,
 }
 
-/// Runs every variant of [`variants`] on `base` against `model` (named `plant` in the result), in
-/// parallel; `on_run` is called as each run ends.
+/// Runs every variant of [`variants`] on `base` on plants of `arm` (named `plant` in the
+/// result), in parallel; `on_run` is called as each run ends.
 ///
 /// # Errors
-/// The scenario does not fit the plant ([`crate::study::pieces`]).
+/// The scenario does not fit the plant.
 ///
 /// ```
 /// use mj_ilc::{plant, scenario::Scenario, studies::compare};
 ///
 /// let base = Scenario { iterations: 2, ..Default::default() }.validate()?;
-/// let model = plant::load_arm_model(None, base.dt)?;
-/// let c = compare::run_all(&base, "nominal", &model, &|| {})?;
+/// let arm = plant::load_arm(None, base.dt)?;
+/// let c = compare::run_all(&base, "nominal", &arm, &|| {})?;
 /// assert_eq!(c.laws.len(), compare::variants().len());
 /// // Feedback alone does not learn: its two iterations are the same run.
 /// let fb = &c.laws[0];
@@ -205,14 +210,16 @@ pub struct Comparison {
 pub fn run_all(
     base: &ValidScenario,
     plant: &str,
-    model: &Arc<Model>,
+    arm: &dyn PlantFactory,
     on_run: &(dyn Fn() + Sync),
 ) -> Result<Comparison, RunError> {
     use rayon::prelude::*;
+    let nominal =
+        Nominal::resolve(&base.nominal, arm.info()).map_err(|e| RunError::Build(e.into()))?;
     let laws = variants()
         .par_iter()
         .map(|v| {
-            let row = run(base, model, v);
+            let row = run(base, arm, &nominal, v);
             on_run();
             row
         })

@@ -1,14 +1,12 @@
 //! The largest η for which law (17) stays bounded over a run: bisection on log η, per lead.
 
-use std::sync::Arc;
-
 use rayon::prelude::*;
 use serde::Serialize;
 
+use super::checked_run::{self, RunError};
 use crate::experiment::Status;
-use crate::mujoco::Model;
-use crate::scenario::{PerJoint, ValidScenario};
-use crate::study::{self, RunError};
+use crate::plant::PlantFactory;
+use crate::scenario::{Nominal, PerJoint, ValidScenario};
 
 /// Smallest accepted relative tolerance: a bisection on log η cannot resolve two η closer than
 /// a few ulps (~1e-16), and it would probe the same η forever; 1e-9 stops after at most ~40 probes
@@ -124,7 +122,7 @@ impl Search {
         }
     }
 
-    /// Searches every lead in parallel on `model`; `on_probe` sees each probe as it ends.
+    /// Searches every lead in parallel on plants of `arm`; `on_probe` sees each probe as it ends.
     ///
     /// # Errors
     /// See [`Search::check`]; an end of the range on the wrong side; a run that cannot start.
@@ -134,9 +132,9 @@ impl Search {
     ///
     /// // A short horizon keeps the example quick; the command's default is 1000 iterations.
     /// let base = Scenario { iterations: 5, ..Default::default() }.validate()?;
-    /// let model = plant::load_arm_model(None, base.dt)?;
+    /// let arm = plant::load_arm(None, base.dt)?;
     /// let search = Search { leads: vec![1], low: 1.0, high: 1e4, tolerance: 0.5 };
-    /// let limits = search.run(&base, &model, &|_, _| {})?;
+    /// let limits = search.run(&base, &arm, &|_, _| {})?;
     /// let l = &limits[0];
     /// assert!(l.bounded < l.unbounded && l.unbounded <= l.bounded * 1.5);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -144,13 +142,19 @@ impl Search {
     pub fn run(
         &self,
         base: &ValidScenario,
-        model: &Arc<Model>,
+        arm: &dyn PlantFactory,
         on_probe: &(dyn Fn(usize, &Probe) + Sync),
     ) -> Result<Vec<Limit>, EtaLimitError> {
         self.check(base)?;
+        let nominal =
+            Nominal::resolve(&base.nominal, arm.info()).map_err(|e| RunError::Build(e.into()))?;
+        let plant = Probed {
+            arm,
+            nominal: &nominal,
+        };
         self.leads
             .par_iter()
-            .map(|&lead| self.search(base, model, lead, on_probe))
+            .map(|&lead| self.search(base, &plant, lead, on_probe))
             .collect()
     }
 
@@ -158,14 +162,14 @@ impl Search {
     fn search(
         &self,
         base: &ValidScenario,
-        model: &Arc<Model>,
+        plant: &Probed<'_>,
         lead: usize,
         on_probe: &(dyn Fn(usize, &Probe) + Sync),
     ) -> Result<Limit, EtaLimitError> {
         let mut probes = Vec::new();
         let (mut lo, mut hi) = (self.low, self.high);
         for (eta, want_bounded) in [(lo, true), (hi, false)] {
-            let p = probe(base, model, lead, eta)?;
+            let p = probe(base, plant, lead, eta)?;
             let bounded = p.status == Status::Completed;
             on_probe(lead, &p);
             probes.push(p);
@@ -175,7 +179,7 @@ impl Search {
         }
         while hi / lo > 1.0 + self.tolerance {
             let mid = (lo * hi).sqrt();
-            let p = probe(base, model, lead, mid)?;
+            let p = probe(base, plant, lead, mid)?;
             if p.status == Status::Completed {
                 lo = mid;
             } else {
@@ -206,9 +210,15 @@ pub fn scaled_eta(base: &PerJoint, eta: f64) -> PerJoint {
     }
 }
 
+/// The plant every probe runs on, and the controller's model on it (decided once).
+struct Probed<'a> {
+    arm: &'a dyn PlantFactory,
+    nominal: &'a Nominal,
+}
+
 fn probe(
     base: &ValidScenario,
-    model: &Arc<Model>,
+    plant: &Probed<'_>,
     lead: usize,
     eta: f64,
 ) -> Result<Probe, RunError> {
@@ -216,7 +226,8 @@ fn probe(
         s.learning.lead_samples = lead;
         s.gains.eta = scaled_eta(&base.gains.eta, eta);
     })?;
-    let outcome = study::run_outcome(&s, model, &mut |_, _| {})?;
+    let plan = s.plan_with(plant.arm.info(), plant.nominal)?;
+    let outcome = checked_run::outcome_of(plan, plant.arm, &mut |_, _| {})?;
     let best = outcome.best();
     Ok(Probe {
         eta,

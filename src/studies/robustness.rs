@@ -7,14 +7,24 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use super::checked_run::{self, CheckedRun, DhatCheck, RunError};
+use super::compare::CHECKPOINTS;
 use crate::experiment::Status;
-use crate::mujoco::Model;
-use crate::plant::{load_arm_model, ModelError, PlantVariant, PLANTS};
-use crate::scenario::ValidScenario;
-use crate::studies::compare::CHECKPOINTS;
-use crate::study::{self, DhatCheck, RunError, Study};
+use crate::plant::{load_arm, ArmInfo, ModelError, PlantFactory, PlantVariant, PLANTS};
+use crate::scenario::{Nominal, NominalError, ValidScenario};
 
-/// A plant of the study: built in (`models/plants/`), or an MJCF file.
+/// A plant of the study: its name in the table, what it is, and the arm.
+#[derive(Debug, Clone)]
+pub struct StudyPlant {
+    /// Its name in the table.
+    pub name: String,
+    /// What it is.
+    pub description: String,
+    /// The arm its plants are made from.
+    pub arm: Arc<dyn PlantFactory>,
+}
+
+/// A plant of the study to be loaded: built in (`models/plants/`), or an MJCF file.
 #[derive(Debug, Clone)]
 pub enum PlantCase {
     /// One of [`PLANTS`].
@@ -24,33 +34,31 @@ pub enum PlantCase {
 }
 
 impl PlantCase {
-    /// Its name in the table: the built-in name, or the file's stem.
-    pub fn name(&self) -> String {
-        match self {
-            PlantCase::Builtin(v) => v.name.to_string(),
-            PlantCase::File(p) => p
-                .file_stem()
-                .map_or_else(|| p.display().to_string(), |s| s.to_string_lossy().into()),
-        }
-    }
-
-    /// What it is: the built-in description, or the file's path.
-    pub fn description(&self) -> String {
-        match self {
-            PlantCase::Builtin(v) => v.description.to_string(),
-            PlantCase::File(p) => p.display().to_string(),
-        }
-    }
-
-    /// The compiled and checked model with timestep `dt` (s).
+    /// Loads it with timestep `dt` (s): named by the built-in name or the file's stem, described
+    /// by the built-in description or the file's path.
     ///
     /// # Errors
     /// The file cannot be read or is not an arm.
-    pub fn load(&self, dt: f64) -> Result<Arc<Model>, ModelError> {
-        match self {
-            PlantCase::Builtin(v) => v.load(dt),
-            PlantCase::File(p) => load_arm_model(Some(p), dt),
-        }
+    pub fn load(&self, dt: f64) -> Result<StudyPlant, ModelError> {
+        Ok(match self {
+            PlantCase::Builtin(v) => StudyPlant {
+                name: v.name.to_string(),
+                description: v.description.to_string(),
+                arm: Arc::new(v.load(dt)?),
+            },
+            PlantCase::File(p) => StudyPlant {
+                name: p
+                    .file_stem()
+                    .map_or_else(|| p.display().to_string(), |s| s.to_string_lossy().into()),
+                description: p.display().to_string(),
+                arm: Arc::new(load_arm(Some(p), dt)?),
+            },
+        })
+    }
+
+    /// Every built-in plant, in the study's order.
+    pub fn builtin() -> Vec<PlantCase> {
+        PLANTS.iter().map(PlantCase::Builtin).collect()
     }
 }
 
@@ -61,16 +69,19 @@ pub enum RobustnessError {
     /// A plant could not be loaded.
     #[error(transparent)]
     Load(#[from] ModelError),
-    /// The built-in plants are two-link arms and the scenario's plant is not.
+    /// No plants to run on.
     #[error(
-        "the built-in plants are two-link arms and this scenario's plant has {joints} joints: \
-         give its plants (e.g. mj_ilc robustness --plants FILE...)"
+        "no plants to run the study on (the built-in plants are two-link arms: for an arm of \
+         {joints} joints, give its plants, e.g. mj_ilc robustness --plants FILE...)"
     )]
-    NoPlantsFor {
+    NoPlants {
         /// The scenario's plant's joints.
         joints: usize,
     },
-    /// The scenario with the nominal model fixed to its plant is not valid.
+    /// The controller's nominal model could not be decided on the scenario's own plant.
+    #[error(transparent)]
+    Nominal(#[from] NominalError),
+    /// The scenario with the disturbance off is not valid.
     #[error(transparent)]
     Scenario(#[from] crate::scenario::InvalidValue),
     /// The scenario does not fit a plant.
@@ -118,66 +129,61 @@ pub struct RobustnessRow {
     pub rms_error: Vec<f64>,
 }
 
-/// The study, checked: every plant loads and fits the scenario, and the nominal model is fixed.
+/// The study, checked: every plant fits the scenario, and the controller's model is decided once,
+/// on the scenario's own plant.
 #[derive(Debug, Clone)]
 pub struct Robustness {
     base: ValidScenario,
-    plants: Vec<(PlantCase, Arc<Model>)>,
+    nominal: Nominal,
+    plants: Vec<StudyPlant>,
 }
 
 impl Robustness {
-    /// The study of `base` on `plants` (empty: the built-in plants, for a two-link scenario). For
-    /// a plant of n ≠ 2 joints without `nominal.model`, the scenario's own plant becomes the
-    /// nominal model, so the controller's model stays the same on every plant.
+    /// The study of `base` (whose plant is `own`) on `plants`. The controller keeps the nominal
+    /// model it has on `own` on every plant: the scenario's `nominal.model`, the paper's closed
+    /// form for two hinges, or `own`'s chain.
     ///
     /// # Errors
-    /// A plant that cannot be loaded or does not fit the scenario; no plants for an n-joint arm.
+    /// No plants; the nominal model cannot be built; a plant does not fit the scenario.
     ///
     /// ```
     /// use mj_ilc::experiment::Status;
-    /// use mj_ilc::plant::PlantVariant;
+    /// use mj_ilc::plant::{load_arm, PlantFactory, PlantVariant};
     /// use mj_ilc::scenario::Scenario;
     /// use mj_ilc::studies::robustness::{PlantCase, Robustness};
     ///
     /// let base = Scenario { iterations: 2, ..Default::default() }.validate()?;
+    /// let own = load_arm(None, base.dt)?;
     /// let plants = ["nominal", "payload"]
-    ///     .map(|name| PlantCase::Builtin(PlantVariant::find(name).unwrap()))
-    ///     .to_vec();
-    /// let study = Robustness::new(base, plants)?;
+    ///     .map(|name| PlantCase::Builtin(PlantVariant::find(name).unwrap()).load(base.dt))
+    ///     .into_iter()
+    ///     .collect::<Result<Vec<_>, _>>()?;
+    /// let study = Robustness::new(base, own.info(), plants)?;
     /// let rows = study.run(&[true], &|| {})?; // with the disturbance on
     /// assert_eq!(rows.len(), 2);
     /// assert!(rows.iter().all(|r| r.status == Status::Completed));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn new(base: ValidScenario, plants: Vec<PlantCase>) -> Result<Self, RobustnessError> {
-        let own = load_arm_model(base.plant.model.as_deref(), base.dt)?;
-        let plants = if plants.is_empty() {
-            if own.nv() != 2 {
-                return Err(RobustnessError::NoPlantsFor { joints: own.nv() });
-            }
-            PLANTS.iter().map(PlantCase::Builtin).collect()
-        } else {
-            plants
-        };
-        let base = if base.nominal.model.is_none() && own.nv() != 2 {
-            let mut s = base.into_inner();
-            s.nominal.model = s.plant.model.clone();
-            s.validate()?
-        } else {
-            base
-        };
-        let mut loaded = Vec::with_capacity(plants.len());
-        for p in plants {
-            let model = p.load(base.dt)?;
-            study::pieces(&base, &model).map_err(|source| RobustnessError::Run {
-                plant: p.description(),
-                source,
-            })?;
-            loaded.push((p, model));
+    pub fn new(
+        base: ValidScenario,
+        own: &ArmInfo,
+        plants: Vec<StudyPlant>,
+    ) -> Result<Self, RobustnessError> {
+        if plants.is_empty() {
+            return Err(RobustnessError::NoPlants { joints: own.dof() });
+        }
+        let nominal = Nominal::resolve(&base.nominal, own)?;
+        for p in &plants {
+            base.plan_with(p.arm.info(), &nominal)
+                .map_err(|e| RobustnessError::Run {
+                    plant: p.description.clone(),
+                    source: e.into(),
+                })?;
         }
         Ok(Robustness {
             base,
-            plants: loaded,
+            nominal,
+            plants,
         })
     }
 
@@ -186,7 +192,7 @@ impl Robustness {
         self.plants.len()
     }
 
-    /// The scenario every plant runs (with the nominal model fixed).
+    /// The scenario every plant runs.
     pub fn scenario(&self) -> &ValidScenario {
         &self.base
     }
@@ -201,28 +207,31 @@ impl Robustness {
         cases: &[bool],
         on_run: &(dyn Fn() + Sync),
     ) -> Result<Vec<RobustnessRow>, RobustnessError> {
-        let jobs: Vec<(&PlantCase, &Arc<Model>, bool)> = self
+        let jobs: Vec<(&StudyPlant, bool)> = self
             .plants
             .iter()
-            .flat_map(|(p, m)| cases.iter().map(move |&on| (p, m, on)))
+            .flat_map(|p| cases.iter().map(move |&on| (p, on)))
             .collect();
         jobs.par_iter()
-            .map(|&(plant, model, on)| {
+            .map(|&(plant, on)| {
                 let fail = |source| RobustnessError::Run {
-                    plant: plant.description(),
+                    plant: plant.description.clone(),
                     source,
                 };
                 let scenario = self
                     .base
                     .with(|s| {
-                        s.plant.model = None;
                         if !on {
                             s.disturbance.scale = 0.0;
                         }
                     })
                     .map_err(|e| fail(e.into()))?;
-                let result = study::run(&scenario, model, DhatCheck::Sparse, &mut |_, _| {})
-                    .map_err(fail)?;
+                let plan = scenario
+                    .plan_with(plant.arm.info(), &self.nominal)
+                    .map_err(|e| fail(e.into()))?;
+                let result =
+                    checked_run::run(plan, plant.arm.as_ref(), DhatCheck::Sparse, &mut |_, _| {})
+                        .map_err(fail)?;
                 on_run();
                 Ok(row(plant, on, &result))
             })
@@ -230,15 +239,15 @@ impl Robustness {
     }
 }
 
-fn row(plant: &PlantCase, disturbance_on: bool, study: &Study) -> RobustnessRow {
+fn row(plant: &StudyPlant, disturbance_on: bool, study: &CheckedRun) -> RobustnessRow {
     let its = &study.outcome.iterations;
     let rms: Vec<f64> = its.iter().map(|s| s.rms_error).collect();
     let first = rms.first().copied().unwrap_or(f64::NAN);
     let last = rms.last().copied().unwrap_or(f64::NAN);
     let best = study.outcome.best();
     RobustnessRow {
-        plant: plant.name(),
-        description: plant.description(),
+        plant: plant.name.clone(),
+        description: plant.description.clone(),
         disturbance: if disturbance_on { "on" } else { "off" },
         status: study.outcome.status(),
         rms_at: CHECKPOINTS

@@ -4,7 +4,7 @@ use std::f64::consts::SQRT_2;
 
 use serde::Serialize;
 
-use super::Gains;
+use super::gains::Gains;
 
 /// The bounding constants of the Theorem.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

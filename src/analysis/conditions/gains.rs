@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::ConditionsError;
+use super::error::ConditionsError;
 use crate::scenario::{PerJoint, Scenario};
 
 /// The gains as the Theorem takes them.

@@ -21,7 +21,7 @@
 //!
 //! Two routes compute the configuration-dependent constants (β1 to l_m):
 //!
-//! - **Closed form** ([`assess`]), for the paper's two-link model ([`ArmParams`]) over every
+//! - **Closed form** ([`assess`]), for the paper's two-link model ([`TwoLinkArm`]) over every
 //!   configuration (the torus [0, 2π)², M being 2π-periodic in q2 and G in q1 and q2), from the
 //!   model's own ∂M/∂q2 and ∂G/∂q: a sweep over a grid, then a pattern search from each of the
 //!   best grid-local maxima, which halves its step down to ~1e-11 of the domain. For the smooth
@@ -43,10 +43,12 @@ use std::f64::consts::SQRT_2;
 use nalgebra::DVector;
 use serde::Serialize;
 
-use crate::dynamics::{ArmParams, JointKind, NominalModel};
-use crate::mujoco::{self, Model};
+use crate::dynamics::{JointKind, NominalModel, TwoLinkArm};
+use crate::plant::ArmInfo;
+use crate::scenario::Nominal;
 
 mod assessment;
+mod error;
 mod gains;
 mod local;
 pub mod numerical;
@@ -59,12 +61,12 @@ pub use gains::Gains;
 pub use numerical::{ConfigurationConstants, Extreme};
 pub use region::{JointBox, JointRange, Region};
 
-use crate::scenario::{InvalidValue, NominalError, ValidScenario};
+pub use error::ConditionsError;
+
+use crate::scenario::{InvalidValue, ValidScenario};
+use error::{bad_option, MARGIN_EXPECTED};
 use supremum::sup_on_interval;
 use two_link::{beta1, beta2, c_m, g_m, l_g, l_m, lambda_min_m_kv_sigma};
-
-/// Degrees of freedom n of the arm.
-const DOF: f64 = 2.0;
 
 /// Smallest accepted [`Options::grid`]: fewer points than this may not resolve the peaks.
 pub const MIN_GRID: usize = 16;
@@ -77,80 +79,6 @@ pub const MIN_SAMPLES: usize = 16;
 
 /// Largest accepted [`Options::samples`]; each costs ~4n evaluations of M and G, and more.
 pub const MAX_SAMPLES: usize = 1 << 20;
-
-/// What a margin may be, for messages.
-const MARGIN_EXPECTED: &str = "a finite number >= 0 (rad for hinges, m for slides)";
-
-/// Why the conditions cannot be assessed.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ConditionsError {
-    /// An option is out of range.
-    #[error("option {option} = {value}: expected {expected}")]
-    BadOption {
-        /// The option's name, as the field of [`Options`], e.g. `l_m_paper`.
-        option: &'static str,
-        /// The offending value, as given.
-        value: String,
-        /// What is allowed.
-        expected: String,
-    },
-    /// The scenario is invalid.
-    #[error("scenario: {0}")]
-    BadScenario(#[from] InvalidValue),
-    /// [`assess`] computes the closed form of the paper's two-link model only.
-    #[error("conditions: {reason}")]
-    NotTwoLink {
-        /// What the scenario has instead.
-        reason: String,
-    },
-    /// kv or σ is given per joint: the Theorem takes Kv = kv I and a scalar σ (see [`Gains`]).
-    #[error(
-        "conditions: {key} = {values:?}: the Theorem takes Kv = kv·I and a scalar σ, expected \
-         one number (η may be per joint: λmax(η) is its largest entry)"
-    )]
-    PerJointGain {
-        /// The gain's key, `gains.kv` or `gains.sigma`.
-        key: &'static str,
-        /// Its values, one per joint.
-        values: Vec<f64>,
-    },
-    /// The controller's nominal model could not be built.
-    #[error(transparent)]
-    Nominal(#[from] NominalError),
-    /// A joint of the plant is neither a hinge nor a slide.
-    #[error("conditions: joint {joint} is a {kind:?} joint: expected hinge or slide")]
-    UnsupportedJoint {
-        /// Its number, from 1.
-        joint: usize,
-        /// What it is.
-        kind: mujoco::JointKind,
-    },
-    /// A region that is not a box of finite ranges.
-    #[error("conditions: region: {problem}")]
-    BadRegion {
-        /// What is wrong.
-        problem: String,
-    },
-    /// A piece has another number of joints than the model.
-    #[error("conditions: {what} has {got} joint(s), the nominal model {expected}")]
-    DofMismatch {
-        /// The piece, e.g. `the box`.
-        what: &'static str,
-        /// The model's n.
-        expected: usize,
-        /// The piece's n.
-        got: usize,
-    },
-    /// The nominal model gives a non-finite M, G or derivative.
-    #[error(
-        "conditions: the nominal model's M, G or their derivatives are not finite at q = {q:?}"
-    )]
-    NotFinite {
-        /// The configuration, rad or m per joint.
-        q: Vec<f64>,
-    },
-}
 
 /// What the assessment needs beyond the scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -183,7 +111,7 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        let paper = ArmParams::PAPER;
+        let paper = TwoLinkArm::PAPER;
         Options {
             l_m_paper: paper.m2 * paper.l1 * paper.l2 * (1.0 + SQRT_2),
             l_d_paper: 75.0 * 6f64.sqrt(),
@@ -244,14 +172,6 @@ impl Options {
         } else {
             VmSource::Trajectory
         }
-    }
-}
-
-fn bad_option(option: &'static str, value: impl ToString, expected: &str) -> ConditionsError {
-    ConditionsError::BadOption {
-        option,
-        value: value.to_string(),
-        expected: expected.to_string(),
     }
 }
 
@@ -373,10 +293,10 @@ pub fn assess(
 ///
 /// ```
 /// use mj_ilc::analysis::conditions::{assess_model, Options};
-/// use mj_ilc::dynamics::{ArmParams, JointKind};
+/// use mj_ilc::dynamics::{TwoLinkArm, JointKind};
 /// use mj_ilc::scenario::ValidScenario;
 ///
-/// let mut model = ArmParams::PAPER;
+/// let mut model = TwoLinkArm::PAPER;
 /// let options = Options { samples: 256, ..Options::default() };
 /// let kinds = [JointKind::Hinge; 2];
 /// let report = assess_model(&ValidScenario::default(), &mut model, &kinds, &options)?;
@@ -457,38 +377,24 @@ pub fn assess_model(
     })
 }
 
-/// The conditions for `scenario` run on `plant`, by the route of the controller's model: the
-/// closed form where the scenario gives the controller the paper's two-link model (no
-/// `nominal.model` and a plant of two hinges, as [`Scenario::nominal_model`](crate::scenario::Scenario::nominal_model) decides), else the
-/// numerical route on that model.
+/// The conditions for `scenario` run on `arm`, by the route of the controller's model: the
+/// closed form where the scenario gives the controller the paper's two-link model (as
+/// [`Nominal::resolve`] decides), else the numerical route on that model.
 ///
 /// # Errors
-/// As [`assess`] or [`assess_model`]; a nominal model that cannot be built; a plant joint that is
-/// neither a hinge nor a slide.
+/// As [`assess`] or [`assess_model`]; a nominal model that cannot be built.
 pub fn assess_for_plant(
     scenario: &ValidScenario,
-    plant: &Model,
+    arm: &ArmInfo,
     options: &Options,
 ) -> Result<ConditionsReport, ConditionsError> {
     options.validate()?;
-    let plant_kinds = plant.joint_kinds();
-    if scenario.nominal.model.is_none() && plant_kinds == [mujoco::JointKind::Hinge; 2] {
+    let nominal = Nominal::resolve(&scenario.nominal, arm)?;
+    if let Nominal::ClosedForm(_) = nominal {
         return assess(scenario, options);
     }
-    let kinds = plant_kinds
-        .iter()
-        .enumerate()
-        .map(|(j, kind)| match kind {
-            mujoco::JointKind::Hinge => Ok(JointKind::Hinge),
-            mujoco::JointKind::Slide => Ok(JointKind::Slide),
-            other => Err(ConditionsError::UnsupportedJoint {
-                joint: j + 1,
-                kind: *other,
-            }),
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut model = scenario.nominal_model(plant)?;
-    assess_model(scenario, model.as_mut(), &kinds, options)
+    let mut model = nominal.model()?;
+    assess_model(scenario, model.as_mut(), &arm.joint_kinds(), options)
 }
 
 /// λmin(M(Kv − σI)) = λmin((kv − σ) M) over a region whose M has eigenvalues in [β1, β2].
@@ -524,7 +430,7 @@ fn time_constants(
 /// The constants of `model` (the controller's), the scenario's disturbance and trajectory, by the
 /// paper's definitions.
 fn computed_constants(
-    model: &ArmParams,
+    model: &TwoLinkArm,
     scenario: &ValidScenario,
     options: &Options,
 ) -> Result<Constants, InvalidValue> {

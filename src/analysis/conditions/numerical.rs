@@ -18,10 +18,10 @@
 use nalgebra::DVector;
 use serde::Serialize;
 
+use super::error::ConditionsError;
 use super::local::{Local, Probe, Quantity};
 use super::region::{Domain, JointBox, TrajectoryDomain};
 use super::supremum::{compass_search, distinct_best};
-use super::ConditionsError;
 use crate::dynamics::NominalModel;
 use crate::trajectory::Trajectory;
 

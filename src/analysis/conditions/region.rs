@@ -9,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::ConditionsError;
+use super::error::ConditionsError;
 use crate::dynamics::JointKind;
 use crate::trajectory::{Reference, Trajectory};
 
@@ -121,7 +121,11 @@ impl JointBox {
         margin: f64,
     ) -> Result<JointBox, ConditionsError> {
         if !(margin.is_finite() && margin >= 0.0) {
-            return Err(super::bad_option("margin", margin, super::MARGIN_EXPECTED));
+            return Err(super::error::bad_option(
+                "margin",
+                margin,
+                super::error::MARGIN_EXPECTED,
+            ));
         }
         let n = kinds.len();
         if samples.is_empty() || samples.iter().any(|q| q.len() != n) {

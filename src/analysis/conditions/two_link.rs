@@ -2,27 +2,30 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use super::gains::Gains;
 use super::supremum::{sup_on_torus, sup_periodic};
-use super::{Gains, DOF};
-use crate::dynamics::ArmParams;
+use crate::dynamics::TwoLinkArm;
+
+/// Degrees of freedom n of the arm.
+const DOF: f64 = 2.0;
 
 /// M at joint-2 angle `q2`, rad (M does not depend on q1).
-pub(super) fn mass_at(model: &ArmParams, q2: f64) -> Matrix2<f64> {
+pub(super) fn mass_at(model: &TwoLinkArm, q2: f64) -> Matrix2<f64> {
     model.mass_matrix(&Vector2::new(0.0, q2))
 }
 
 /// β1 = inf over q2 of λmin(M(q2)), kg·m².
-pub(super) fn beta1(model: &ArmParams, grid: usize) -> f64 {
+pub(super) fn beta1(model: &TwoLinkArm, grid: usize) -> f64 {
     -sup_periodic(|q2| -symmetric_eigenvalues(&mass_at(model, q2)).0, grid)
 }
 
 /// β2 = sup over q2 of λmax(M(q2)), kg·m².
-pub(super) fn beta2(model: &ArmParams, grid: usize) -> f64 {
+pub(super) fn beta2(model: &TwoLinkArm, grid: usize) -> f64 {
     sup_periodic(|q2| symmetric_eigenvalues(&mass_at(model, q2)).1, grid)
 }
 
 /// inf over q2 of λmin((kv − σ) M(q2)), kg·m²/s.
-pub(super) fn lambda_min_m_kv_sigma(model: &ArmParams, gains: &Gains, grid: usize) -> f64 {
+pub(super) fn lambda_min_m_kv_sigma(model: &TwoLinkArm, gains: &Gains, grid: usize) -> f64 {
     let factor = gains.kv - gains.sigma;
     -sup_periodic(
         |q2| -symmetric_eigenvalues(&(mass_at(model, q2) * factor)).0,
@@ -32,7 +35,7 @@ pub(super) fn lambda_min_m_kv_sigma(model: &ArmParams, gains: &Gains, grid: usiz
 
 /// The Christoffel symbol c_ijk = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) at joint-2 angle `q2`
 /// (indices from 0), kg·m². ∂M/∂q1 = 0 for this arm.
-pub(super) fn christoffel(model: &ArmParams, q2: f64, i: usize, j: usize, k: usize) -> f64 {
+pub(super) fn christoffel(model: &TwoLinkArm, q2: f64, i: usize, j: usize, k: usize) -> f64 {
     let dm = [
         Matrix2::zeros(),
         model.mass_matrix_dq2(&Vector2::new(0.0, q2)),
@@ -42,7 +45,7 @@ pub(super) fn christoffel(model: &ArmParams, q2: f64, i: usize, j: usize, k: usi
 
 /// C_m = n² sup over i, j, k, q of |c_ijk(q)|, kg·m². Each symbol is swept on its own, so that
 /// every function refined is smooth at its peak.
-pub(super) fn c_m(model: &ArmParams, grid: usize) -> f64 {
+pub(super) fn c_m(model: &TwoLinkArm, grid: usize) -> f64 {
     let mut sup: f64 = 0.0;
     for i in 0..2 {
         for j in 0..2 {
@@ -58,7 +61,7 @@ pub(super) fn c_m(model: &ArmParams, grid: usize) -> f64 {
 }
 
 /// g_m = n sup over i, j, q of |∂G_i/∂q_j|, N·m/rad; each entry swept on its own.
-pub(super) fn g_m(model: &ArmParams, grid: usize) -> f64 {
+pub(super) fn g_m(model: &TwoLinkArm, grid: usize) -> f64 {
     let mut sup: f64 = 0.0;
     for i in 0..2 {
         for j in 0..2 {
@@ -72,7 +75,7 @@ pub(super) fn g_m(model: &ArmParams, grid: usize) -> f64 {
 }
 
 /// l_g = sup over q of ‖G(q)‖, N·m.
-pub(super) fn l_g(model: &ArmParams, grid: usize) -> f64 {
+pub(super) fn l_g(model: &TwoLinkArm, grid: usize) -> f64 {
     sup_on_torus(|q1, q2| model.gravity(&Vector2::new(q1, q2)).norm(), grid)
 }
 
@@ -82,7 +85,7 @@ pub(super) fn l_g(model: &ArmParams, grid: usize) -> f64 {
 /// M(q) − M(q') = ∫ ∂M/∂q2 ds along the segment from q2' to q2, whence
 /// ‖M(q) − M(q')‖ ≤ sup ‖∂M/∂q2‖ |q2 − q2'| ≤ sup ‖∂M/∂q2‖ ‖q − q'‖; and no smaller constant will
 /// do, since for q' → q along q2 the ratio ‖M(q) − M(q')‖ / ‖q − q'‖ tends to ‖∂M/∂q2(q)‖.
-pub(super) fn l_m(model: &ArmParams, grid: usize) -> f64 {
+pub(super) fn l_m(model: &TwoLinkArm, grid: usize) -> f64 {
     sup_periodic(
         |q2| spectral_norm(&model.mass_matrix_dq2(&Vector2::new(0.0, q2))),
         grid,
@@ -126,7 +129,7 @@ mod tests {
     /// Christoffel symbols are symmetric in their first two indices, c_ijk = c_jik.
     #[test]
     fn christoffel_symbols_are_symmetric() {
-        let p = ArmParams::PAPER;
+        let p = TwoLinkArm::PAPER;
         for (i, j, k) in [(0, 1, 0), (0, 1, 1), (0, 0, 1), (1, 1, 0)] {
             assert_eq!(christoffel(&p, 0.9, i, j, k), christoffel(&p, 0.9, j, i, k));
         }

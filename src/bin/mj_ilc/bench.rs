@@ -6,10 +6,10 @@ use std::time::Instant;
 use clap::Args;
 
 use mj_ilc::experiment::{IterationStats, Trace};
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::plant::{load_arm, PlantFactory};
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
 use mj_ilc::studies::bench::{self, BenchError};
-use mj_ilc::study::{self, DhatCheck};
+use mj_ilc::studies::checked_run::{self, DhatCheck};
 
 use crate::{build_scenario, commit, result_set, Failure, ScenarioArgs};
 
@@ -44,10 +44,9 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
         return crate::bench_sweep::bench_sweep(sweep, args.repeat);
     }
     let scenario = build_scenario(&args.scenario, None)?;
-    let model =
-        load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
     let set = result_set(&args.out)?;
-    let speeds = bench::loop_speeds(&scenario, &model, args.repeat).map_err(|e| match e {
+    let speeds = bench::loop_speeds(&scenario, &arm, args.repeat).map_err(|e| match e {
         // A diverging scenario measures nothing: exit 3, as every command for a divergence.
         BenchError::Diverged { .. } => Failure {
             code: 3,
@@ -57,14 +56,14 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     })?;
 
     // Writing a run's files: the summary of a whole run and the traces of its first iteration.
-    let result = study::run(&scenario, &model, DhatCheck::default(), &mut |_, _| {})
+    let result = checked_run::run_scenario(&scenario, &arm, DhatCheck::default(), &mut |_, _| {})
         .map_err(Failure::input)?;
     let mut first = Trace::default();
     let mut last_stats: Option<IterationStats> = None;
     let one = scenario
         .with(|s| s.iterations = 1)
         .map_err(Failure::input)?;
-    study::run_outcome(&one, &model, &mut |s, t| {
+    checked_run::run_outcome(&one, &arm, &mut |s, t| {
         first.copy_from(t);
         last_stats = Some(s.clone());
     })
@@ -72,19 +71,18 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     let mut times = Vec::with_capacity(args.repeat);
     for _ in 0..args.repeat {
         let start = Instant::now();
-        let summary = Summary::new(&scenario, "bench".into(), &result);
+        let summary = Summary::new(&scenario, arm.info(), &result);
         let mut files = RunFiles::new(set.dir(), OutputOptions::default());
         if let Some(s) = &last_stats {
             files.observe(s, &first);
         }
-        let mut nominal = scenario.nominal_model(&model).map_err(Failure::input)?;
         files
-            .finish(&summary, "bench", nominal.as_mut())
+            .finish(&summary, "bench", result.nominal.as_ref())
             .map_err(Failure::output)?;
         times.push(start.elapsed().as_secs_f64());
     }
     times.sort_by(f64::total_cmp);
-    let writing = (times[times.len() / 2], 4 * model.nv() + 3);
+    let writing = (times[times.len() / 2], 4 * arm.info().dof() + 3);
     outp!("{}", report::tables::bench_text(&speeds, Some(writing)));
     commit(set)
 }

@@ -6,8 +6,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use mj_ilc::report::sweep::SweepDir;
-use mj_ilc::studies::sweep::{Models, Partition, Sweep};
+use mj_ilc::sweep::{Models, Partition, Sweep, SweepDir};
 
 use crate::Failure;
 
@@ -15,8 +14,7 @@ use crate::Failure;
 /// models loaded, every case run and written. Returns the wall time and the time the cases spent
 /// in their runs (the loop and the d̂ check, as each case records it), s.
 fn timed_sweep(path: &Path, threads: usize) -> Result<[f64; 2], Failure> {
-    let pool = crate::workers::Workers::new(threads)
-        .map_err(|e| Failure::output(format!("cannot start {threads} threads: {e}")))?;
+    let pool = crate::thread_pool(Some(threads))?;
     let out = tempfile::tempdir().map_err(Failure::output)?;
     let timed = pool.install(|| {
         let started = Instant::now();
@@ -32,7 +30,6 @@ fn timed_sweep(path: &Path, threads: usize) -> Result<[f64; 2], Failure> {
         let wall = started.elapsed().as_secs_f64();
         Ok([wall, records.iter().map(|r| r.simulation_time_s).sum()])
     });
-    pool.join();
     timed
 }
 

@@ -4,8 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::chain_description;
+use mj_ilc::plant::read_chain_file;
 use mj_ilc::report;
 
 use crate::Failure;
@@ -22,9 +21,10 @@ pub struct ChainArgs {
 }
 
 pub fn chain(args: &ChainArgs) -> Result<(), Failure> {
-    let model = Model::from_xml_file(&args.model).map_err(Failure::input)?;
-    let desc = chain_description(&model)
-        .map_err(|e| Failure::input(format!("{}: {e}", args.model.display())))?;
+    let desc = read_chain_file(&args.model).map_err(|e| match e {
+        mj_ilc::plant::ChainFileError::Mujoco(e) => Failure::input(e),
+        other => Failure::input(format!("{}: {other}", args.model.display())),
+    })?;
     match &args.out {
         Some(path) => {
             report::write_json(path, &desc).map_err(Failure::output)?;

@@ -5,7 +5,7 @@
 use clap::Args;
 
 use mj_ilc::analysis::conditions::{self, ConditionsError, Options};
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::plant::{load_arm, PlantFactory};
 use mj_ilc::report;
 
 use crate::{build_scenario, in_config, Failure, ScenarioArgs};
@@ -60,8 +60,7 @@ pub struct ConditionsArgs {
 
 pub fn conditions(args: &ConditionsArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, None)?;
-    let plant =
-        load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
     let defaults = Options::default();
     let options = Options {
         l_m_paper: args.l_m_paper.unwrap_or(defaults.l_m_paper),
@@ -74,7 +73,7 @@ pub fn conditions(args: &ConditionsArgs) -> Result<(), Failure> {
         seed: args.seed.unwrap_or(defaults.seed),
     };
     let report =
-        conditions::assess_for_plant(&scenario, &plant, &options).map_err(|e| match e {
+        conditions::assess_for_plant(&scenario, arm.info(), &options).map_err(|e| match e {
             ConditionsError::BadOption {
                 option,
                 value,

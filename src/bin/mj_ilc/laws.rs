@@ -2,19 +2,17 @@
 //! (the largest η for which law (17) stays bounded).
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use clap::Args;
 use serde::Serialize;
 
 use mj_ilc::experiment::Status;
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::{load_arm_model, PLANTS};
+use mj_ilc::format::number;
+use mj_ilc::plant::{load_arm, MujocoArm, PlantVariant, PLANTS};
 use mj_ilc::report::{self, plots};
 use mj_ilc::scenario::ValidScenario;
 use mj_ilc::studies::compare;
 use mj_ilc::studies::eta_limit::{EtaLimitError, Limit, Search};
-use mj_ilc::text::number;
 
 use crate::progress::Progress;
 use crate::{commit, result_set, validated, with_flags, Failure, OutputArgs, ScenarioArgs};
@@ -82,13 +80,15 @@ fn study_scenario(
     validated(args, s)
 }
 
-fn plant_model(
+/// The plant a study runs on: a built-in variant by `plant`'s name, else the `model` file (or the
+/// built-in arm), with its name for the tables.
+fn plant_arm(
     plant: Option<&str>,
     model: Option<&std::path::Path>,
     dt: f64,
-) -> Result<(String, Arc<Model>), Failure> {
+) -> Result<(String, MujocoArm), Failure> {
     if let Some(name) = plant {
-        let variant = mj_ilc::plant::PlantVariant::find(name).ok_or_else(|| {
+        let variant = PlantVariant::find(name).ok_or_else(|| {
             let names: Vec<&str> = PLANTS.iter().map(|p| p.name).collect();
             Failure::input(format!(
                 "--plant {name}: unknown plant; expected one of {}",
@@ -100,10 +100,9 @@ fn plant_model(
             variant.load(dt).map_err(Failure::input)?,
         ));
     }
-    let model_arg = model;
-    let m = load_arm_model(model_arg, dt).map_err(Failure::input)?;
-    let name = model_arg.map_or_else(|| "nominal".to_string(), |p| p.display().to_string());
-    Ok((name, m))
+    let arm = load_arm(model, dt).map_err(Failure::input)?;
+    let name = model.map_or_else(|| "nominal".to_string(), |p| p.display().to_string());
+    Ok((name, arm))
 }
 
 pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
@@ -112,12 +111,11 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
         args.model.as_deref(),
         DEFAULT_COMPARE_ITERATIONS,
     )?;
-    let (plant_name, model) =
-        plant_model(args.plant.as_deref(), base.plant.model.as_deref(), base.dt)?;
+    let (plant_name, arm) = plant_arm(args.plant.as_deref(), base.plant.model.as_deref(), base.dt)?;
     let set = result_set(&args.output.out)?;
     let progress = Progress::new(compare::variants().len(), "law");
-    let body = compare::run_all(&base, &plant_name, &model, &|| progress.inc())
-        .map_err(Failure::output)?;
+    let body =
+        compare::run_all(&base, &plant_name, &arm, &|| progress.inc()).map_err(Failure::output)?;
     progress.finish();
     let rows = &body.laws;
 
@@ -179,10 +177,10 @@ pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
         )),
         other => Failure::input(other),
     })?;
-    let model = load_arm_model(base.plant.model.as_deref(), base.dt).map_err(Failure::input)?;
+    let arm = load_arm(base.plant.model.as_deref(), base.dt).map_err(Failure::input)?;
     let set = result_set(&args.out)?;
     let limits = search
-        .run(&base, &model, &|lead, p| {
+        .run(&base, &arm, &|lead, p| {
             errln!("lead {lead}: η = {:.4} {}", p.eta, p.status.as_str());
         })
         .map_err(|e| match e {

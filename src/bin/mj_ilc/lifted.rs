@@ -2,17 +2,16 @@
 //! against η, the η limits they predict, beside the measured ones.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use clap::Args;
 
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::load_arm_model;
+use mj_ilc::analysis::lifted::{PredictError, ARNOLDI_STEPS};
+use mj_ilc::format::number;
+use mj_ilc::plant::{load_arm, MujocoArm};
 use mj_ilc::report::{self, plots};
 use mj_ilc::scenario::{Law, ValidScenario};
 use mj_ilc::studies::eta_limit::MIN_TOLERANCE;
 use mj_ilc::studies::lifted::{self, LiftedStudyError, Options};
-use mj_ilc::text::number;
 
 use crate::scenario_args::positive_count;
 use crate::{commit, result_set, validated, with_flags, Failure, ScenarioArgs};
@@ -83,8 +82,7 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         &args.scenario,
         with_flags(&args.scenario, args.model.as_deref())?,
     )?;
-    let model =
-        load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
     if let Some(lead) = args.leads.iter().find(|&&l| l > scenario.steps()) {
         return Err(Failure::input(format!(
             "--leads {lead}: expected at most the {} steps of an iteration",
@@ -92,12 +90,14 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         )));
     }
     let options = Options {
-        leads: args.leads.clone(),
-        horizon: args.horizon,
-        low: args.low,
-        high: args.high,
-        tolerance: args.tolerance,
-        points: args.points.max(2),
+        predict: mj_ilc::analysis::lifted::Options {
+            leads: args.leads.clone(),
+            horizon: args.horizon,
+            low: args.low,
+            high: args.high,
+            tolerance: args.tolerance,
+            points: args.points.max(2),
+        },
         measure: !args.no_measure,
     };
     let set = result_set(&args.out)?;
@@ -106,7 +106,7 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         |p| p.display().to_string(),
     );
     if matches!(scenario.learning.law, Law::NormOptimal(_)) {
-        return norm_optimal(args, &scenario, &model, set, &plant);
+        return norm_optimal(args, &scenario, &arm, set, &plant);
     }
     let estimated: Vec<String> = args
         .leads
@@ -121,8 +121,8 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
              full horizon",
             if estimated.len() == 1 { "" } else { "s" },
             estimated.join(", "),
-            options.points + 1,
-            lifted::ARNOLDI_STEPS
+            options.predict.points + 1,
+            ARNOLDI_STEPS
         );
     }
     if options.measure {
@@ -131,11 +131,7 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
             args.horizon
         );
     }
-    let result = lifted::analyse(&scenario, &model, &options).map_err(|e| match e {
-        LiftedStudyError::Unsupported(_) | LiftedStudyError::Run(_) => Failure::input(e),
-        LiftedStudyError::EtaLimit(e) => Failure::input(format!("{e} (--low, --high)")),
-        other => Failure::output(other),
-    })?;
+    let result = lifted::analyse(&scenario, &arm, &options).map_err(study_failure)?;
     let mut text = report::tables::lifted_text(&plant, &result);
     if scenario.nominal.model.is_some() && scenario.nominal.model != scenario.plant.model {
         text.push_str(
@@ -148,8 +144,9 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         .iter()
         .map(|l| {
             (
-                l.lead,
-                l.curve
+                l.prediction.lead,
+                l.prediction
+                    .curve
                     .iter()
                     .map(|p| (p.eta, p.rho.unwrap_or(f64::NAN), p.norm))
                     .collect(),
@@ -203,18 +200,15 @@ fn publish<T: serde::Serialize>(
 fn norm_optimal(
     args: &LiftedArgs,
     scenario: &ValidScenario,
-    model: &Arc<Model>,
+    arm: &MujocoArm,
     set: report::ResultSet,
     plant: &str,
 ) -> Result<(), Failure> {
     let result =
-        lifted::predict_norm_optimal(scenario, model, !args.no_measure).map_err(|e| match e {
-            LiftedStudyError::Unsupported(_) | LiftedStudyError::Run(_) => Failure::input(e),
-            other => Failure::output(other),
-        })?;
+        lifted::predict_norm_optimal(scenario, arm, !args.no_measure).map_err(study_failure)?;
     let mut runs = vec![(
         "predicted (linear maps)".to_string(),
-        result.predicted_rms.clone(),
+        result.prediction.predicted_rms.clone(),
     )];
     if let Some(m) = &result.measured_rms {
         runs.push(("measured (MuJoCo)".to_string(), m.clone()));
@@ -226,4 +220,14 @@ fn norm_optimal(
     );
     let text = report::tables::newton_text(plant, &result);
     publish(args, set, scenario, &result, &text, &figure)
+}
+
+/// What the scenario asks that the analysis cannot do, or cannot measure, is bad input; a loop
+/// that cannot be linearised is not.
+fn study_failure(e: LiftedStudyError) -> Failure {
+    match e {
+        LiftedStudyError::Predict(PredictError::Linearisation(_)) => Failure::output(e),
+        LiftedStudyError::EtaLimit(e) => Failure::input(format!("{e} (--low, --high)")),
+        other => Failure::input(other),
+    }
 }

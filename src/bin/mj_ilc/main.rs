@@ -19,12 +19,13 @@ mod conditions;
 mod laws;
 mod lifted;
 mod progress;
+#[cfg(feature = "render")]
 mod render;
 mod robustness;
 mod run;
 mod scenario_args;
 mod sweep;
-mod workers;
+mod sweep_share;
 
 pub use scenario_args::{
     build_scenario, in_config, validated, with_flags, OutputArgs, ScenarioArgs,
@@ -90,6 +91,7 @@ enum Command {
     /// Draws the arm moving along traces a run wrote (trace_k1.csv, trace_kN.csv): a WebM video
     /// of them side by side, each over a translucent ghost at the desired q_d, or a PNG still;
     /// rendered headless by MuJoCo from the MJCF given.
+    #[cfg(feature = "render")]
     Render(render::RenderArgs),
     /// Prints the chain description of an MJCF arm as JSON (bodies, joints, masses, centres of
     /// mass, inertia tensors, as MuJoCo compiled them), to use as `nominal.model` without MuJoCo's
@@ -142,23 +144,33 @@ const MAX_THREADS_PER_CORE: usize = 4;
 
 /// Rayon's pool for the command: `RAYON_NUM_THREADS` (or one thread per core), at most
 /// [`MAX_THREADS_PER_CORE`] per core; if threads cannot be started (`ulimit -u`), a pool of the
-/// main thread alone, which then does all the work.
-fn thread_pool() -> Result<workers::Workers, Failure> {
+/// main thread alone, which then does all the work. (What renders runs on a thread of its own,
+/// which the library joins: no worker of this pool holds EGL state at exit.)
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let wanted = std::env::var("RAYON_NUM_THREADS")
-        .ok()
-        .and_then(|v| v.trim().parse::<usize>().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or(cores);
+    let wanted = threads.unwrap_or_else(|| {
+        std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+            .filter(|&n| n > 0)
+            .unwrap_or(cores)
+    });
     let n = wanted.min(MAX_THREADS_PER_CORE * cores);
-    workers::Workers::new(n)
-        .or_else(|_| workers::Workers::new(0))
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .or_else(|_| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .use_current_thread()
+                .build()
+        })
         .map_err(|e| Failure::output(format!("cannot start the worker threads: {e}")))
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let pool = match thread_pool() {
+    let pool = match thread_pool(None) {
         Ok(pool) => pool,
         Err(f) => {
             errln!("error: {}", f.message);
@@ -175,10 +187,9 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => bench::bench(args),
         Some(Command::Chain(args)) => chain::chain(args),
         Some(Command::Sweep(args)) => sweep::sweep(args),
+        #[cfg(feature = "render")]
         Some(Command::Render(args)) => render::render(args),
     });
-    // Before anything is reported: a worker that rendered must be gone before `exit` runs.
-    pool.join();
     // Output the reader closed (`| head`) is not an error; output that could not be written is,
     // reported once everything else is done (the files are written by then).
     let result = match (result, console::stdout_error()) {

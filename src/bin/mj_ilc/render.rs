@@ -1,15 +1,13 @@
 //! `mj_ilc render`: the arm moving along traces a run wrote, as a video or a still.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::Instant;
 
 use clap::Args;
 
-use mj_ilc::mujoco::Model;
-use mj_ilc::plant::{BUILTIN_MODEL_NAME, BUILTIN_MODEL_XML};
-use mj_ilc::report::motion::{self, MotionError, MotionOptions, Replay};
+use mj_ilc::plant::{load_arm, PlantFactory};
 use mj_ilc::report::trace_csv::{read_trace_csv, TraceFile};
+use mj_ilc::report::video::{self, MotionError, MotionOptions, Replay};
 
 use crate::scenario_args::positive_count;
 use crate::Failure;
@@ -59,6 +57,67 @@ enum Output {
 }
 
 pub fn render(args: &RenderArgs) -> Result<(), Failure> {
+    let output = output_kind(args)?;
+    let options = motion_options(args)?;
+    // The arm is drawn from the model as MuJoCo compiles it; its control period plays no part.
+    let arm = load_arm(args.model.as_deref(), 1e-3).map_err(Failure::input)?;
+    let model = arm.mujoco_model().ok_or_else(|| {
+        Failure::input(format!("{}: not a model MuJoCo can draw", arm.info().name))
+    })?;
+    let traces: Vec<TraceFile> = args
+        .traces
+        .iter()
+        .map(|p| read_trace_csv(p).map_err(Failure::input))
+        .collect::<Result<_, _>>()?;
+    for (path, trace) in args.traces.iter().zip(&traces) {
+        if trace.joints() != arm.info().dof() {
+            return Err(Failure::input(format!(
+                "{}: a trace of {} joints, but the model {} has {} (nq); give the run's plant \
+                 with --model",
+                path.display(),
+                trace.joints(),
+                arm.info().name,
+                arm.info().dof()
+            )));
+        }
+    }
+    let replays: Vec<Replay<'_>> = args
+        .traces
+        .iter()
+        .zip(&traces)
+        .map(|(path, t)| Replay {
+            title: file_name(path),
+            t: &t.t,
+            q: &t.q,
+            q_desired: &t.q_desired,
+        })
+        .collect();
+    let started = Instant::now();
+    let made = match output {
+        Output::Video => video::write_video(model, &replays, &args.out, &options).map(|info| {
+            format!(
+                "wrote {} ({} frames, {:.2} s, {} panel{})",
+                args.out.display(),
+                info.frames,
+                info.duration,
+                replays.len(),
+                if replays.len() == 1 { "" } else { "s" }
+            )
+        }),
+        Output::Still => video::write_still(model, &replays[0], &args.out, &options)
+            .map(|()| format!("wrote {}", args.out.display())),
+    };
+    match made {
+        Ok(line) => {
+            outln!("{line} in {:.1} s", started.elapsed().as_secs_f64());
+            Ok(())
+        }
+        Err(e) => Err(motion_failure(e)),
+    }
+}
+
+/// What the output file's extension asks for, checked against the traces given.
+fn output_kind(args: &RenderArgs) -> Result<Output, Failure> {
     let output = match args.out.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("webm") => Output::Video,
         Some(e) if e.eq_ignore_ascii_case("png") => Output::Still,
@@ -76,6 +135,11 @@ pub fn render(args: &RenderArgs) -> Result<(), Failure> {
             args.traces.len()
         )));
     }
+    Ok(output)
+}
+
+/// The panel size, frame rate, ghost and caption asked for, checked.
+fn motion_options(args: &RenderArgs) -> Result<MotionOptions, Failure> {
     for (what, v) in [("--width", args.width), ("--height", args.height)] {
         if !(16..=4096).contains(&v) || v % 2 != 0 {
             return Err(Failure::input(format!(
@@ -92,74 +156,14 @@ pub fn render(args: &RenderArgs) -> Result<(), Failure> {
                 args.fps
             ))
         })?;
-    let (model, model_name) = match &args.model {
-        Some(p) => (
-            Model::from_xml_file(p).map_err(Failure::input)?,
-            p.display().to_string(),
-        ),
-        None => (
-            Model::from_xml_str("two_link.xml", BUILTIN_MODEL_XML).map_err(Failure::input)?,
-            BUILTIN_MODEL_NAME.to_string(),
-        ),
-    };
-    let model = Arc::new(model);
-    let traces: Vec<TraceFile> = args
-        .traces
-        .iter()
-        .map(|p| read_trace_csv(p).map_err(Failure::input))
-        .collect::<Result<_, _>>()?;
-    for (path, trace) in args.traces.iter().zip(&traces) {
-        if trace.joints() != model.nq() {
-            return Err(Failure::input(format!(
-                "{}: a trace of {} joints, but the model {model_name} has {} (nq); give the \
-                 run's plant with --model",
-                path.display(),
-                trace.joints(),
-                model.nq()
-            )));
-        }
-    }
-    let replays: Vec<Replay<'_>> = args
-        .traces
-        .iter()
-        .zip(&traces)
-        .map(|(path, t)| Replay {
-            title: file_name(path),
-            t: &t.t,
-            q: &t.q,
-            q_desired: &t.q_desired,
-        })
-        .collect();
-    let options = MotionOptions {
+    Ok(MotionOptions {
         width: args.width,
         height: args.height,
         fps,
         ghost: !args.no_ghost,
         caption: !args.no_caption,
         ..MotionOptions::default()
-    };
-    let started = Instant::now();
-    let made = match output {
-        Output::Video => motion::write_video(&model, &replays, &args.out, &options).map(|info| {
-            format!(
-                "wrote {} ({} frames, {:.2} s, {} panel{})",
-                args.out.display(),
-                info.frames,
-                info.duration,
-                replays.len(),
-                if replays.len() == 1 { "" } else { "s" }
-            )
-        }),
-        Output::Still => motion::write_still(&model, &replays[0], &args.out, &options)
-            .map(|()| format!("wrote {}", args.out.display())),
-    };
-    match made {
-        Ok(line) => {
-            outln!("{line} in {:.1} s", started.elapsed().as_secs_f64());
-            Ok(())
-        }
-        Err(e) => Err(motion_failure(e)),
-    }
+    })
 }
 
 /// A trace or model that does not fit is bad input (2); a machine that cannot render or encode,

@@ -6,8 +6,9 @@ use clap::Args;
 use serde::Serialize;
 
 use mj_ilc::experiment::Status;
+use mj_ilc::plant::{load_arm, PlantFactory};
 use mj_ilc::report::{self, plots};
-use mj_ilc::studies::robustness::{PlantCase, Robustness, RobustnessRow};
+use mj_ilc::studies::robustness::{PlantCase, Robustness, RobustnessRow, StudyPlant};
 
 use crate::progress::Progress;
 use crate::{build_scenario, commit, in_config, result_set, Failure, OutputArgs, ScenarioArgs};
@@ -40,9 +41,23 @@ enum DisturbanceCases {
 
 pub fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let base = build_scenario(&args.scenario, None)?;
-    let plants = args.plants.iter().cloned().map(PlantCase::File).collect();
+    let own = load_arm(base.plant.model.as_deref(), base.dt).map_err(Failure::input)?;
+    // The built-in plants are two-link arms, for the two-link scenario.
+    let cases = if !args.plants.is_empty() {
+        args.plants.iter().cloned().map(PlantCase::File).collect()
+    } else if own.info().dof() == 2 {
+        PlantCase::builtin()
+    } else {
+        Vec::new()
+    };
+    let plants = cases
+        .iter()
+        .map(|c| c.load(base.dt))
+        .collect::<Result<Vec<StudyPlant>, _>>()
+        .map_err(Failure::input)?;
     // Every plant is loaded and checked, and the nominal model fixed, before anything is written.
-    let study = Robustness::new(base, plants).map_err(|e| in_config(&args.scenario, e))?;
+    let study =
+        Robustness::new(base, own.info(), plants).map_err(|e| in_config(&args.scenario, e))?;
     let set = result_set(&args.output.out)?;
     let cases: &[bool] = match args.disturbance {
         DisturbanceCases::Both => &[true, false],

@@ -1,16 +1,18 @@
 //! The main job: one run of the scenario, its table, and every file it writes.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use clap::Args;
 
+use mj_ilc::control::Controller;
 use mj_ilc::experiment::{self, Status};
-use mj_ilc::plant::{load_arm_model, BUILTIN_MODEL_NAME};
-use mj_ilc::report::motion::MotionOptions;
+use mj_ilc::plant::{load_arm, PlantFactory};
+use mj_ilc::report::video::MotionOptions;
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary, VideoOutcome, VIDEO_FILE};
 use mj_ilc::scenario::{Scenario, ValidScenario};
+use mj_ilc::studies::checked_run::{self, DhatCheck};
 use mj_ilc::studies::compare::CHECKPOINTS;
-use mj_ilc::study::{self, DhatCheck};
 
 use crate::progress::Progress;
 use crate::scenario_args::positive_count;
@@ -92,35 +94,31 @@ fn run_label(args: &RunArgs, scenario: &ValidScenario) -> String {
 
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, args.model.as_deref())?;
-    let model =
-        load_arm_model(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+    let arm: Arc<dyn PlantFactory> =
+        Arc::new(load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?);
     // Every per-joint value is checked against the plant before anything is written.
-    let (_, controller, _) =
-        study::pieces(&scenario, &model).map_err(|e| in_config(&args.scenario, e))?;
-    let limited = controller.torque_limits().is_some();
+    let plan = scenario
+        .plan(arm.info())
+        .map_err(|e| in_config(&args.scenario, e))?;
+    let limited = plan.controller.torque_limits().is_some();
     let set = result_set(&args.output.out)?;
-    if let Some(w) = model.load_warning() {
+    if let Some(w) = &arm.info().load_warning {
         errln!("warning: MuJoCo, loading the model: {w}");
     }
-    let model_name = scenario.plant.model.as_ref().map_or_else(
-        || BUILTIN_MODEL_NAME.to_string(),
-        |p| p.display().to_string(),
-    );
     let label = run_label(args, &scenario);
     let scenario = scenario.with(absolute_model_path).map_err(Failure::input)?;
-
     let options = OutputOptions {
         plots: !args.output.no_plots,
         trace_every: args.trace_every,
     };
     let mut files = RunFiles::new(set.dir(), options);
     if args.video {
-        files = files.with_video(model.clone(), MotionOptions::default());
+        files = files.with_video(Arc::clone(&arm), MotionOptions::default());
     }
     let progress = Progress::new(scenario.iterations, "iteration");
-    outln!("{}", report::table_header(model.nv(), limited));
+    outln!("{}", report::table_header(arm.info().dof(), limited));
     let n = scenario.iterations;
-    let result = study::run(&scenario, &model, args.dhat_check, &mut |stats, trace| {
+    let result = checked_run::run(plan, arm.as_ref(), args.dhat_check, &mut |stats, trace| {
         if prints_row(stats.k, n, args.print_every) || stats.diverged {
             progress.println(&report::table_row(stats, limited));
         }
@@ -132,18 +130,30 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     for w in &result.warnings {
         errln!("warning: {w}");
     }
-    let summary = Summary::new(&scenario, model_name, &result);
+    let summary = Summary::new(&scenario, arm.info(), &result);
     let written = files
-        .finish(
-            &summary,
-            &label,
-            scenario
-                .nominal_model(&model)
-                .map_err(Failure::input)?
-                .as_mut(),
-        )
+        .finish(&summary, &label, result.nominal.as_ref())
         .map_err(Failure::output)?;
-    match written.video {
+    say_video(written.video);
+    let outcome = &result.outcome;
+    if let Some((k, e)) = outcome.best() {
+        outln!("smallest RMS error {e:.5e} rad at k = {k}");
+    }
+    let failure = failure_of(outcome);
+    if let Some(message) = &failure {
+        outln!("{}", message.replacen("the ", "", 1));
+    }
+    commit(set)?;
+    outln!("open {}", args.output.out.join("index.html").display());
+    match failure {
+        Some(message) => Err(Failure { code: 3, message }),
+        None => Ok(()),
+    }
+}
+
+/// What became of the video, in one line.
+fn say_video(video: Option<VideoOutcome>) {
+    match video {
         Some(VideoOutcome::Written {
             frames,
             duration,
@@ -159,30 +169,22 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         },
         None => {}
     }
-    let outcome = &result.outcome;
-    if let Some((k, e)) = outcome.best() {
-        outln!("smallest RMS error {e:.5e} rad at k = {k}");
-    }
-    let failure = match (outcome.status(), &outcome.divergence) {
+}
+
+/// How the run failed, if it did: the simulation diverged, or the learning is diverging.
+fn failure_of(outcome: &experiment::RunOutcome) -> Option<String> {
+    match (outcome.status(), &outcome.divergence) {
         (_, Some(d)) => Some(format!(
             "the simulation diverged in iteration {} at t = {:.3} s: {}",
             d.k, d.t, d.reason
         )),
         (Status::Diverging, None) => Some(format!(
-            "the learning is diverging: the RMS error grew to {:.3}× its smallest earlier value (more than {}×)",
+            "the learning is diverging: the RMS error grew to {:.3}× its smallest earlier value \
+             (more than {}×)",
             outcome.max_growth(),
             experiment::DIVERGING_FACTOR
         )),
         _ => None,
-    };
-    if let Some(message) = &failure {
-        outln!("{}", message.replacen("the ", "", 1));
-    }
-    commit(set)?;
-    outln!("open {}", args.output.out.join("index.html").display());
-    match failure {
-        Some(message) => Err(Failure { code: 3, message }),
-        None => Ok(()),
     }
 }
 

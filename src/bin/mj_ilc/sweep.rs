@@ -6,11 +6,11 @@ use std::time::Instant;
 use clap::{Args, Subcommand};
 use rayon::prelude::*;
 
-use mj_ilc::report::sweep::{self as layout, MergeError, SweepDir};
 use mj_ilc::report::OutputError;
-use mj_ilc::studies::sweep::{CaseStatus, Models, Partition, Sweep};
+use mj_ilc::sweep::{self as layout, CaseStatus, MergeError, Models, Partition, Sweep, SweepDir};
 
 use crate::progress::Progress;
+use crate::sweep_share::{partition, ranges};
 use crate::Failure;
 
 #[derive(Debug, Args)]
@@ -56,11 +56,11 @@ pub struct RunArgs {
     /// Run only the cases with id ≡ I (mod --count) [default: $SLURM_ARRAY_TASK_ID minus
     /// $SLURM_ARRAY_TASK_MIN, or $JOB_COMPLETION_INDEX; without any, every case]
     #[arg(long, value_name = "I")]
-    index: Option<usize>,
+    pub index: Option<usize>,
 
     /// The number of tasks the sweep is split into [default: $SLURM_ARRAY_TASK_COUNT]
     #[arg(long, value_name = "N")]
-    count: Option<usize>,
+    pub count: Option<usize>,
 
     /// Also write each case's figures, traces and index.html (as a single run does)
     #[arg(long)]
@@ -92,62 +92,6 @@ fn plan(path: &Path, json: bool) -> Result<(), Failure> {
         outln!("{:>6}  {}", case.id, case.describe());
     }
     Ok(())
-}
-
-/// An environment variable as a whole number; `None` if unset, an error naming it if not one.
-fn env_number(name: &str) -> Result<Option<usize>, Failure> {
-    match std::env::var(name) {
-        Err(_) => Ok(None),
-        Ok(v) => v.trim().parse().map(Some).map_err(|_| {
-            Failure::input(format!(
-                "environment variable {name} = {v:?}: expected a whole number >= 0"
-            ))
-        }),
-    }
-}
-
-/// The task's share: the flags, else the array engine's environment, else every case.
-fn partition(args: &RunArgs) -> Result<Partition, Failure> {
-    let slurm_index = match env_number("SLURM_ARRAY_TASK_ID")? {
-        Some(id) => {
-            let min = env_number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
-            Some(id.checked_sub(min).ok_or_else(|| {
-                Failure::input(format!(
-                    "SLURM_ARRAY_TASK_ID = {id} is below SLURM_ARRAY_TASK_MIN = {min}"
-                ))
-            })?)
-        }
-        None => None,
-    };
-    // Each with where it came from, for the message if it is out of range.
-    let index = match args.index {
-        Some(i) => Some((i, "--index".to_string())),
-        None => match slurm_index {
-            Some(i) => Some((i, "SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN".to_string())),
-            None => env_number("JOB_COMPLETION_INDEX")?.map(|i| (i, "JOB_COMPLETION_INDEX".into())),
-        },
-    };
-    let count = match args.count {
-        Some(n) => Some((n, "--count")),
-        None => env_number("SLURM_ARRAY_TASK_COUNT")?.map(|n| (n, "SLURM_ARRAY_TASK_COUNT")),
-    };
-    match (index, count) {
-        (None, None) => Ok(Partition::ALL),
-        (Some(_), None) => Err(Failure::input(
-            "--index without --count: give the number of tasks (--count N; Slurm sets \
-             SLURM_ARRAY_TASK_COUNT, Kubernetes does not)",
-        )),
-        (None, Some(_)) => Err(Failure::input(
-            "--count without --index: give this task's index (--index I, or run it as a Slurm \
-             array task or Kubernetes indexed job)",
-        )),
-        (Some((i, from_i)), Some((n, from_n))) => Partition::new(i, n).map_err(|_| {
-            Failure::input(format!(
-                "{from_i} = {i}, {from_n} = {n}: expected a count >= 1 and an index from 0 to \
-                 count − 1"
-            ))
-        }),
-    }
 }
 
 /// An output folder that cannot be used is bad input; a failed write is not.
@@ -238,25 +182,6 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
 /// `n` cases, in words.
 fn cases(n: usize) -> String {
     format!("{n} case{}", if n == 1 { "" } else { "s" })
-}
-
-/// Ids as ranges: `0-3, 7, 9-10`.
-fn ranges(ids: &[usize]) -> String {
-    let mut out: Vec<String> = Vec::new();
-    let mut i = 0;
-    while i < ids.len() {
-        let mut j = i;
-        while j + 1 < ids.len() && ids[j + 1] == ids[j] + 1 {
-            j += 1;
-        }
-        out.push(if i == j {
-            ids[i].to_string()
-        } else {
-            format!("{}-{}", ids[i], ids[j])
-        });
-        i = j + 1;
-    }
-    out.join(", ")
 }
 
 fn merge(dir: &Path, plots: bool) -> Result<(), Failure> {

@@ -1,218 +1,27 @@
-//! The text tables of the studies: robustness, the comparison of learning laws, the η limit.
+//! `mj_ilc lifted`'s tables: law (17)'s predicted limits beside the measured ones, and the
+//! norm-optimal law's predicted run beside the measured one.
 
 use std::fmt::Write as _;
 
-use crate::experiment::DIVERGING_FACTOR;
-use crate::scenario::{PerJoint, Scenario};
-use crate::studies::bench::LoopBench;
-use crate::studies::compare::{Row, CHECKPOINTS, THRESHOLDS};
-use crate::studies::eta_limit::Limit;
-use crate::studies::lifted::RhoMethod;
-use crate::studies::robustness::RobustnessRow;
-use crate::study::DhatCheck;
-
-/// The robustness table: per plant and disturbance case, the RMS error at the checkpoints that
-/// were run, the last one, last/first, the best and its k, the last d̂ error, the saturated
-/// samples of the last iteration (all joints) and the status.
-pub fn robustness_table(rows: &[RobustnessRow]) -> String {
-    let longest = rows.iter().map(|r| r.rms_error.len()).max().unwrap_or(0);
-    let ks: Vec<usize> = CHECKPOINTS
-        .iter()
-        .copied()
-        .filter(|&k| k <= longest)
-        .collect();
-    let mut out = format!("{:<16} {:>3}", "plant", "d");
-    for k in &ks {
-        let _ = write!(out, " {:>10}", format!("k={k}"));
-    }
-    let _ = writeln!(
-        out,
-        " {:>10} {:>7} {:>17} {:>8} {:>9}  status",
-        "last", "ratio", "best (k)", "d̂ error", "saturated"
-    );
-    for r in rows {
-        let _ = write!(out, "{:<16} {:>3}", r.plant, r.disturbance);
-        for k in &ks {
-            match r.rms_at.iter().find(|p| p.0 == *k) {
-                Some((_, v)) => _ = write!(out, " {v:>10.4e}"),
-                None => _ = write!(out, " {:>10}", "-"),
-            }
-        }
-        let best = match (r.best_rms_error, r.best_k) {
-            (Some(e), Some(k)) => format!("{e:.4e} ({k})"),
-            _ => "-".into(),
-        };
-        let _ = writeln!(
-            out,
-            " {:>10.4e} {:>7.4} {best:>17} {:>8} {:>9}  {}",
-            r.rms_error_last,
-            r.ratio,
-            r.dhat_error_last
-                .map_or("-".to_string(), |v| format!("{v:.4}")),
-            r.saturated_last,
-            r.status.as_str()
-        );
-    }
-    out
-}
-
-/// The comparison table: per law, the RMS error at the checkpoints, when it first fell below
-/// each threshold, the best and its k, the saturated samples of the last iteration (all joints)
-/// and the status.
-pub fn compare_table(plant: &str, iterations: usize, rows: &[Row]) -> String {
-    let ks: Vec<usize> = CHECKPOINTS
-        .iter()
-        .copied()
-        .filter(|&k| k <= iterations)
-        .collect();
-    let mut out = format!("RMS error [rad] on plant {plant}, {iterations} iterations\n");
-    let _ = write!(out, "{:<17}", "law");
-    for k in &ks {
-        let _ = write!(out, " {:>10}", format!("k={k}"));
-    }
-    for t in THRESHOLDS {
-        let _ = write!(out, " {:>8}", format!("<{t:.0e}"));
-    }
-    let _ = writeln!(out, " {:>16} {:>9}  status", "best (k)", "saturated");
-    for r in rows {
-        let _ = write!(out, "{:<17}", r.variant.name);
-        for k in &ks {
-            let v = r.rms_at.iter().find(|(kk, _)| kk == k).map(|p| p.1);
-            let _ = write!(out, " {:>10}", v.map_or("-".into(), |v| format!("{v:.3e}")));
-        }
-        for (_, k) in &r.reaches {
-            let _ = write!(out, " {:>8}", k.map_or("never".into(), |k| k.to_string()));
-        }
-        let best = r.best.map_or("-".into(), |(k, e)| format!("{e:.3e} ({k})"));
-        let _ = writeln!(
-            out,
-            " {best:>16} {:>9}  {}",
-            r.saturated_last,
-            r.status.as_str()
-        );
-    }
-    out
-}
-
-/// The η limits found for `base`, one line per lead.
-pub fn eta_limit_text(base: &Scenario, limits: &[Limit]) -> String {
-    let mut out = format!(
-        "largest η{} for which law (17) stays bounded over {} iterations (RMS error never above \
-         {}× its smallest earlier value):\n",
-        if matches!(base.gains.eta, PerJoint::Each(_)) {
-            " (of the joint with the largest η; the others keep the scenario's proportions)"
-        } else {
-            ""
-        },
-        base.iterations,
-        DIVERGING_FACTOR
-    );
-    for l in limits {
-        let _ = writeln!(
-            out,
-            "  lead {}: bounded at η = {:.4}, not at η = {:.4}",
-            l.lead_samples, l.bounded, l.unbounded
-        );
-    }
-    out
-}
-
-/// `text` padded with spaces to `width` columns: a combining mark (the hat of d̂) takes none.
-fn padded(text: &str, width: usize) -> String {
-    let marks = text
-        .chars()
-        .filter(|c| ('\u{300}'..='\u{36f}').contains(c))
-        .count();
-    format!("{text:<0$}", width + marks)
-}
-
-/// The loop's speed: per measurement its median time, time per step and speed over real time,
-/// and its fastest time; the time to write a run's files (`writing`: median seconds and figure
-/// count), if measured; and, of the fastest runs and of the medians, the time per step of the
-/// co-simulation, of the main job's run and of the check at every iteration over the bare
-/// `mj_step` loop's.
-pub fn bench_text(b: &LoopBench, writing: Option<(f64, usize)>) -> String {
-    let steps = b.total_steps();
-    let mut out = format!(
-        "{} iterations × {} steps of {} s, {} runs of each (median, per step, speed; fastest):\n",
-        b.iterations, b.steps, b.dt, b.repeat
-    );
-    for (name, t) in [
-        (
-            "bare mj_step loop (same model, no controller)",
-            b.bare_mj_step,
-        ),
-        ("loop on the MuJoCo plant", b.mujoco),
-        ("the main job's run (default d̂ check)", b.default_run),
-        ("MuJoCo loop + d̂ check at every iteration", b.checked),
-        ("loop on the analytic RK4 plant", b.analytic),
-    ] {
-        let _ = writeln!(
-            out,
-            "  {} {:>9.3} s  {:>8.1} ns/step  {:>6.1}× real time  {:>7.3} s",
-            padded(name, 45),
-            t.median,
-            t.median * 1e9 / steps,
-            steps * b.dt / t.median,
-            t.fastest
-        );
-    }
-    if let Some((t, figures)) = writing {
-        let _ = writeln!(
-            out,
-            "  {} {t:>9.3} s  (summary.json, 2 traces, {figures} figures × PNG+SVG, index.html)",
-            padded("writing the run's files", 45)
-        );
-    }
-    let checked = (1..=b.iterations)
-        .filter(|&k| DhatCheck::default().checks(k, b.iterations))
-        .count();
-    let added = (b.mujoco.fastest - b.bare_mj_step.fastest) * 1e9 / steps;
-    out.push_str("  per step over the bare mj_step loop, fastest runs (medians):\n");
-    for (name, t, note) in [
-        (
-            "co-simulation",
-            b.mujoco,
-            format!(
-                "{} joints; the controller and the loop add {added:.1} ns/step",
-                b.joints
-            ),
-        ),
-        (
-            "the main job's run",
-            b.default_run,
-            format!("d̂ checked at {checked} of {} iterations", b.iterations),
-        ),
-        ("d̂ check at every iteration", b.checked, String::new()),
-    ] {
-        let r = b.over_bare(t);
-        let line = format!(
-            "    {} {:.3} ({:.3})  {note}",
-            padded(name, 28),
-            r.fastest,
-            r.median
-        );
-        let _ = writeln!(out, "{}", line.trim_end());
-    }
-    out
-}
+use super::padded;
+use crate::analysis::lifted::{LeadPrediction, RhoMethod, ARNOLDI_STEPS};
+use crate::studies::lifted::{Lead, Lifted, NormOptimalRun};
 
 /// `mj_ilc lifted`'s table: per lead, the largest η by ρ < 1, by the induced norm < 1, by the
 /// linear map's run staying bounded and as measured; the figures at the scenario's η; and where
 /// theory and the runs disagree, said in words.
-pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
-    use crate::studies::lifted::Lead;
-    let o = &l.options;
+pub fn lifted_text(plant: &str, l: &Lifted) -> String {
+    let o = &l.options.predict;
     let mut out = format!(
         "law (17)'s iteration map on {plant}: n = {} joints, N = {} steps, linearised along the \
          reference in the nominal model ({:.2} s)\n",
         l.joints, l.steps, l.linearise_seconds
     );
     let cell = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.4}"));
-    let row = |out: &mut String, what: &str, f: &dyn Fn(&Lead) -> String| {
+    let row = |out: &mut String, what: &str, f: &dyn Fn(&LeadPrediction, &Lead) -> String| {
         let _ = write!(out, "  {}", padded(what, 52));
         for lead in &l.leads {
-            let _ = write!(out, "{:>18}", f(lead));
+            let _ = write!(out, "{:>18}", f(&lead.prediction, lead));
         }
         out.push('\n');
     };
@@ -224,13 +33,13 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
         padded("", 52)
     );
     for lead in &l.leads {
-        let _ = write!(out, "{:>18}", format!("lead {}", lead.lead));
+        let _ = write!(out, "{:>18}", format!("lead {}", lead.prediction.lead));
     }
     out.push('\n');
     row(
         &mut out,
         "ρ < 1 (converges, after any transient)",
-        &|d| match (d.rho_method, d.at_scenario_eta.rho, d.eta_max_rho) {
+        &|d, _| match (d.rho_method, d.at_scenario_eta.rho, d.eta_max_rho) {
             (RhoMethod::Arnoldi, _, None) => "not computed".into(),
             (RhoMethod::Triangular, Some(r), None) if d.lead == 0 => format!("none (ρ = {r})"),
             (_, _, v) => match d.eta_max_rho_bracket {
@@ -245,7 +54,7 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     row(
         &mut out,
         "‖T‖₂ < 1 (d̂ converges monotonically)",
-        &|d| cell(d.eta_max_norm),
+        &|d, _| cell(d.eta_max_norm),
     );
     let bracket = |b: Option<[f64; 2]>| {
         b.map_or("none".to_string(), |[lo, hi]| {
@@ -259,7 +68,7 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     row(
         &mut out,
         &format!("linear map: bounded over {} iterations", o.horizon),
-        &|d| bracket(d.eta_max_predicted_bracket),
+        &|d, _| bracket(d.eta_max_predicted_bracket),
     );
     if l.leads.iter().any(|d| d.measured.is_some()) {
         row(
@@ -268,8 +77,8 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
                 "measured: MuJoCo runs bounded over {} iterations",
                 o.horizon
             ),
-            &|d| {
-                d.measured
+            &|_, lead| {
+                lead.measured
                     .as_ref()
                     .map_or("–".into(), |m| bracket(Some([m.bounded, m.unbounded])))
             },
@@ -280,46 +89,7 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
         "  (a–b: bounded at a, not at b; the bisections stop at {} % and probe the same η)",
         o.tolerance * 100.0
     );
-    if let Some(d) = l.leads.first() {
-        let _ = writeln!(out, "at the scenario's η = {}:", d.at_scenario_eta.eta);
-    }
-    row(&mut out, "ρ (exact, or Arnoldi ± its bound)", &|d| match (
-        d.at_scenario_eta.rho,
-        d.at_scenario_eta.rho_bound,
-    ) {
-        (None, _) => "not computed".into(),
-        (Some(r), None) => format!("{r:.6}"),
-        (Some(r), Some(b)) => format!("{r:.6} ± {:.0e}", b.max(1e-15)),
-    });
-    row(&mut out, "‖T‖₂ (Lanczos)", &|d| {
-        format!("{:.6}", d.at_scenario_eta.norm)
-    });
-    row(
-        &mut out,
-        &format!("linear map: largest growth over {} iterations", o.horizon),
-        &|d| format!("{:.4}", d.at_scenario_eta.predicted_max_growth),
-    );
-    let k_last = l
-        .leads
-        .first()
-        .map_or(0, |d| d.at_scenario_eta.predicted_rms.len());
-    let ks: &[usize] = match k_last {
-        0 => &[],
-        1 => &[1],
-        _ => &[1, k_last],
-    };
-    for &k in ks {
-        row(
-            &mut out,
-            &format!("linear map: RMS error at k = {k}, rad"),
-            &|d| {
-                d.at_scenario_eta
-                    .predicted_rms
-                    .get(k - 1)
-                    .map_or("–".into(), |v| format!("{v:.5e}"))
-            },
-        );
-    }
+    at_scenario_eta(&mut out, l);
     if let Some(m) = &l.measured_rms {
         let _ = writeln!(
             out,
@@ -331,16 +101,73 @@ pub fn lifted_text(plant: &str, l: &crate::studies::lifted::Lifted) -> String {
     }
     for d in &l.leads {
         for line in disagreements(d) {
-            let _ = writeln!(out, "lead {}: {line}", d.lead);
+            let _ = writeln!(out, "lead {}: {line}", d.prediction.lead);
         }
     }
     out
 }
 
+/// The rows of the figures at the scenario's η.
+fn at_scenario_eta(out: &mut String, l: &Lifted) {
+    let o = &l.options.predict;
+    let row = |out: &mut String, what: &str, f: &dyn Fn(&LeadPrediction) -> String| {
+        let _ = write!(out, "  {}", padded(what, 52));
+        for lead in &l.leads {
+            let _ = write!(out, "{:>18}", f(&lead.prediction));
+        }
+        out.push('\n');
+    };
+    if let Some(d) = l.leads.first() {
+        let _ = writeln!(
+            out,
+            "at the scenario's η = {}:",
+            d.prediction.at_scenario_eta.eta
+        );
+    }
+    row(out, "ρ (exact, or Arnoldi ± its bound)", &|d| match (
+        d.at_scenario_eta.rho,
+        d.at_scenario_eta.rho_bound,
+    ) {
+        (None, _) => "not computed".into(),
+        (Some(r), None) => format!("{r:.6}"),
+        (Some(r), Some(b)) => format!("{r:.6} ± {:.0e}", b.max(1e-15)),
+    });
+    row(out, "‖T‖₂ (Lanczos)", &|d| {
+        format!("{:.6}", d.at_scenario_eta.norm)
+    });
+    row(
+        out,
+        &format!("linear map: largest growth over {} iterations", o.horizon),
+        &|d| format!("{:.4}", d.at_scenario_eta.predicted_max_growth),
+    );
+    let k_last = l
+        .leads
+        .first()
+        .map_or(0, |d| d.prediction.at_scenario_eta.predicted_rms.len());
+    let ks: &[usize] = match k_last {
+        0 => &[],
+        1 => &[1],
+        _ => &[1, k_last],
+    };
+    for &k in ks {
+        row(
+            out,
+            &format!("linear map: RMS error at k = {k}, rad"),
+            &|d| {
+                d.at_scenario_eta
+                    .predicted_rms
+                    .get(k - 1)
+                    .map_or("–".into(), |v| format!("{v:.5e}"))
+            },
+        );
+    }
+}
+
 /// Where the lifted analysis and the measured limit disagree, and why, in words.
-fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
+fn disagreements(lead: &Lead) -> Vec<String> {
     let mut out = Vec::new();
-    let measured = d.measured.as_ref().map(|m| m.bounded);
+    let d = &lead.prediction;
+    let measured = lead.measured.as_ref().map(|m| m.bounded);
     if d.rho_method == RhoMethod::Arnoldi {
         if let (true, Some([lo, hi])) = (d.eta_max_rho_open, d.eta_max_rho_bracket) {
             out.push(format!(
@@ -356,7 +183,7 @@ fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
                  within {} steps: the map is too far from normal for its eigenvalues to be \
                  computed; the linear map's run is the prediction",
                 d.at_scenario_eta.eta,
-                crate::studies::lifted::ARNOLDI_STEPS
+                ARNOLDI_STEPS
             )
         } else {
             "ρ estimated by Arnoldi on T and Tᵀ (T is not block triangular: the Q-filter is not \
@@ -390,7 +217,7 @@ fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
             ));
         }
     }
-    if let (Some([p, p_hi]), Some(m)) = (d.eta_max_predicted_bracket, d.measured.as_ref()) {
+    if let (Some([p, p_hi]), Some(m)) = (d.eta_max_predicted_bracket, lead.measured.as_ref()) {
         if p == m.bounded && p_hi == m.unbounded {
             out.push(format!(
                 "the linear map's run and the MuJoCo runs change from bounded to not between the \
@@ -411,7 +238,8 @@ fn disagreements(d: &crate::studies::lifted::Lead) -> Vec<String> {
 
 /// The norm-optimal law's predicted run on the plant beside the measured one
 /// (`mj_ilc lifted` with `learning.law = "norm_optimal"`).
-pub fn newton_text(plant: &str, p: &crate::studies::lifted::NewtonPrediction) -> String {
+pub fn newton_text(plant: &str, run: &NormOptimalRun) -> String {
+    let p = &run.prediction;
     let mut out = format!(
         "the norm-optimal law's run on {plant}, predicted: n = {} joints, N = {} steps; the \
          lifted maps of the controller's model and of {} along the reference ({:.2} s)\n",
@@ -449,9 +277,12 @@ pub fn newton_text(plant: &str, p: &crate::studies::lifted::NewtonPrediction) ->
         "{:>6}{:>22}{:>22}{:>12}",
         "k", "predicted RMS e rad", "measured RMS e rad", "ratio"
     );
-    let total = p.measured_rms.as_ref().map_or(p.predicted_rms.len(), |m| {
-        m.len().max(p.predicted_rms.len())
-    });
+    let total = run
+        .measured_rms
+        .as_ref()
+        .map_or(p.predicted_rms.len(), |m| {
+            m.len().max(p.predicted_rms.len())
+        });
     let shown: Vec<usize> = (1..=total)
         .filter(|&k| {
             total <= 30 || [1, 2, 3, 5, 10, 20, 50].contains(&k) || k % 100 == 0 || k == total
@@ -459,7 +290,10 @@ pub fn newton_text(plant: &str, p: &crate::studies::lifted::NewtonPrediction) ->
         .collect();
     for k in shown {
         let pred = p.predicted_rms.get(k - 1).copied();
-        let meas = p.measured_rms.as_ref().and_then(|m| m.get(k - 1).copied());
+        let meas = run
+            .measured_rms
+            .as_ref()
+            .and_then(|m| m.get(k - 1).copied());
         let cell = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.5e}"));
         let ratio = match (pred, meas) {
             (Some(a), Some(b)) if k > 1 => format!("{:.3}", a / b),

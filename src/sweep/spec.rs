@@ -1,46 +1,14 @@
-//! Parameter sweeps: one base scenario, the full product of axes of values (and/or an explicit
+//! The sweep file: one base scenario, the full product of axes of values (and/or an explicit
 //! list of cases), each case a complete, validated scenario with a stable id.
-//!
-//! A sweep file is JSON:
-//!
-//! ```json
-//! {
-//!   "base": { "iterations": 20 },
-//!   "axes": { "gains.eta": [1, 3, 10], "plant.model": ["../models/plants/payload.xml"] },
-//!   "cases": [ { "learning.law": "arimoto" } ]
-//! }
-//! ```
-//!
-//! - `base`: a scenario object, or the path of a scenario file (or of a `summary.json`); `{}`
-//!   (the paper's scenario) if absent.
-//! - `axes`: key path → the values it takes. A key path is any key of a scenario file, written
-//!   with dots (`gains.eta`, `learning.law`, `plant.model`, `noise.q_std`); `seeds` is
-//!   `noise.seed`. A value replaces the base's value at that key whole.
-//! - `cases`: further cases, each an object of key path → value applied to the base.
-//!
-//! Case ids: the product of the axes first, numbered like nested loops in the order the axes are
-//! written, the first axis outermost and the last one varying fastest
-//! (id = ((i₁ n₂ + i₂) n₃ + i₃)… for value indices i and axis lengths n); then the explicit
-//! cases, in their order. Relative model paths in the sweep file resolve against its folder; in
-//! a base scenario file, against that file's folder.
-//!
-//! [`Sweep::from_file`] builds and validates every case before anything runs, so a value a key
-//! does not accept is an error naming the case. A case's plant file is only loaded when the case
-//! runs ([`Models`], [`run_case`]): a missing or wrong plant fails that case, not the sweep.
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use crate::experiment::{IterationStats, Status, Trace};
-use crate::mujoco::Model;
-use crate::plant::load_arm_model;
+use super::partition::Partition;
 use crate::scenario::{self, ScenarioError, ValidScenario};
-use crate::study::{self, DhatCheck, RunError, Study};
 
 /// The axis name that stands for `noise.seed`.
 pub const SEEDS: &str = "seeds";
@@ -207,13 +175,12 @@ impl Sweep {
     /// scenario does not have; an empty axis; no cases; a case that is not a valid scenario
     /// (named by its id and values).
     pub fn from_file(path: &Path) -> Result<Sweep, SweepError> {
-        let bytes =
-            scenario::read_bounded(path, MAX_SWEEP_BYTES, "a sweep file").map_err(|source| {
-                SweepError::Read {
-                    path: path.to_path_buf(),
-                    source,
-                }
-            })?;
+        let bytes = crate::files::read_bounded(path, MAX_SWEEP_BYTES, "a sweep file").map_err(
+            |source| SweepError::Read {
+                path: path.to_path_buf(),
+                source,
+            },
+        )?;
         let parse = |key: String, message: String| SweepError::Parse {
             path: path.to_path_buf(),
             key,
@@ -289,7 +256,7 @@ impl Sweep {
             .collect::<Result<Vec<Case>, SweepError>>()?;
         Ok(Sweep {
             file: path.to_path_buf(),
-            sha256: crate::report::provenance::sha256_hex(&bytes),
+            sha256: crate::plant::sha256_hex(&bytes),
             axes,
             columns,
             cases,
@@ -385,8 +352,9 @@ fn build_case(
                 *p = dir.join(p.as_str()).to_string_lossy().into_owned();
             }
         }
-        set_path(&mut doc, key, value)
-            .map_err(|at| fail(format!("{at}: holds a value, not an object")))?;
+        if let Some(at) = set_path(&mut doc, key, value) {
+            return Err(fail(format!("{at}: holds a value, not an object")));
+        }
     }
     let scenario = scenario::from_value(doc, path, "").map_err(|e| {
         fail(match e {
@@ -414,8 +382,9 @@ fn build_case(
 }
 
 /// Sets the dotted `key` of the object `doc` to `value`, creating the objects on the way (a
-/// `null` on the way becomes an object). Err: the key path at which a non-object stands.
-fn set_path(doc: &mut Value, key: &str, value: Value) -> Result<(), String> {
+/// `null` on the way becomes an object); returns the key path at which a non-object stands, if
+/// one does (and then sets nothing).
+fn set_path(doc: &mut Value, key: &str, value: Value) -> Option<String> {
     let mut at = doc;
     let parts: Vec<&str> = key.split('.').collect();
     for (n, part) in parts.iter().enumerate() {
@@ -423,182 +392,17 @@ fn set_path(doc: &mut Value, key: &str, value: Value) -> Result<(), String> {
             *at = Value::Object(Map::new());
         }
         let Value::Object(map) = at else {
-            return Err(parts[..n].join("."));
+            return Some(parts[..n].join("."));
         };
         if n + 1 == parts.len() {
             map.insert((*part).to_string(), value);
-            return Ok(());
+            return None;
         }
         at = map
             .entry((*part).to_string())
             .or_insert(Value::Object(Map::new()));
     }
-    Ok(())
-}
-
-/// One task's share of a sweep: the cases with id ≡ `index` (mod `count`), as a Slurm array
-/// task, a GNU parallel job or a Kubernetes indexed job runs them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Partition {
-    index: usize,
-    count: usize,
-}
-
-/// `index` or `count` out of range.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("index {index} of count {count}: expected a count >= 1 and an index from 0 to count - 1")]
-pub struct PartitionError {
-    /// The index given.
-    pub index: usize,
-    /// The count given.
-    pub count: usize,
-}
-
-impl Partition {
-    /// Every case.
-    pub const ALL: Partition = Partition { index: 0, count: 1 };
-
-    /// Task `index` of `count`.
-    ///
-    /// # Errors
-    /// `count` is 0 or `index` ≥ `count`.
-    pub fn new(index: usize, count: usize) -> Result<Partition, PartitionError> {
-        if count == 0 || index >= count {
-            Err(PartitionError { index, count })
-        } else {
-            Ok(Partition { index, count })
-        }
-    }
-
-    /// Whether case `id` is this task's.
-    pub fn owns(self, id: usize) -> bool {
-        id % self.count == self.index
-    }
-
-    /// The task's index.
-    pub fn index(self) -> usize {
-        self.index
-    }
-
-    /// The number of tasks.
-    pub fn count(self) -> usize {
-        self.count
-    }
-}
-
-/// The plant models of a set of cases, each file loaded and checked once (per control period)
-/// and shared read-only by every case and worker that runs on it.
-#[derive(Debug, Default)]
-pub struct Models {
-    loaded: HashMap<(Option<PathBuf>, u64), Result<Arc<Model>, String>>,
-}
-
-impl Models {
-    /// Loads the plant of every case in `cases`, in parallel; a file that cannot be loaded is
-    /// kept as its error, for the cases that use it to report.
-    pub fn load<'a>(cases: impl IntoIterator<Item = &'a Case>) -> Models {
-        let mut keys: Vec<(Option<PathBuf>, u64)> = cases
-            .into_iter()
-            .map(|c| (c.scenario.plant.model.clone(), c.scenario.dt.to_bits()))
-            .collect();
-        keys.sort();
-        keys.dedup();
-        let loaded = keys
-            .into_par_iter()
-            .map(|key| {
-                let model = load_arm_model(key.0.as_deref(), f64::from_bits(key.1))
-                    .map_err(|e| e.to_string());
-                (key, model)
-            })
-            .collect();
-        Models { loaded }
-    }
-
-    /// The plant of `scenario`.
-    ///
-    /// # Errors
-    /// Its file could not be loaded (the message names it), or it was not among the cases loaded.
-    pub fn get(&self, scenario: &ValidScenario) -> Result<&Arc<Model>, String> {
-        let key = (scenario.plant.model.clone(), scenario.dt.to_bits());
-        match self.loaded.get(&key) {
-            Some(Ok(model)) => Ok(model),
-            Some(Err(e)) => Err(e.clone()),
-            None => Err("the plant of this case was not loaded".into()),
-        }
-    }
-}
-
-/// How a case ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CaseStatus {
-    /// Every iteration ran and the error never grew past [`crate::experiment::DIVERGING_FACTOR`].
-    Completed,
-    /// Every iteration ran but the learning diverges.
-    Diverging,
-    /// The simulation blew up.
-    Diverged,
-    /// The case could not run (its plant file, say); its `error` says why.
-    Failed,
-}
-
-impl CaseStatus {
-    /// The exit status `mj_ilc` gives a single run that ends so: 0 completed, 3 diverging or
-    /// diverged, 2 a case that could not run (bad input).
-    pub fn exit_status(self) -> u8 {
-        match self {
-            CaseStatus::Completed => 0,
-            CaseStatus::Diverging | CaseStatus::Diverged => 3,
-            CaseStatus::Failed => 2,
-        }
-    }
-
-    /// As in `case.json` and `sweep.csv`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CaseStatus::Completed => "completed",
-            CaseStatus::Diverging => "diverging",
-            CaseStatus::Diverged => "diverged",
-            CaseStatus::Failed => "failed",
-        }
-    }
-}
-
-impl From<Status> for CaseStatus {
-    fn from(s: Status) -> Self {
-        match s {
-            Status::Completed => CaseStatus::Completed,
-            Status::Diverging => CaseStatus::Diverging,
-            Status::Diverged => CaseStatus::Diverged,
-        }
-    }
-}
-
-/// Why a case could not run: its plant, or a scenario value that does not fit its plant.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum CaseError {
-    /// The plant file could not be loaded or is not an arm.
-    #[error("{0}")]
-    Model(String),
-    /// The run could not start on that plant.
-    #[error(transparent)]
-    Run(#[from] RunError),
-}
-
-/// Runs `case` on its plant from `models`, with the d̂ check of [`study::run`] at the iterations
-/// the main job checks ([`DhatCheck::default`]); `on_iteration` sees each iteration as it ends.
-///
-/// # Errors
-/// The case's plant could not be loaded, or the case does not fit it.
-pub fn run_case(
-    case: &Case,
-    models: &Models,
-    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
-) -> Result<(Arc<Model>, Study), CaseError> {
-    let model = models.get(&case.scenario).map_err(CaseError::Model)?;
-    let study = study::run(&case.scenario, model, DhatCheck::default(), on_iteration)?;
-    Ok((Arc::clone(model), study))
+    None
 }
 
 #[cfg(test)]
@@ -636,26 +440,16 @@ mod tests {
     }
 
     #[test]
-    fn partitions_cover_every_id_once() {
-        let parts: Vec<Partition> = (0..3).map(|i| Partition::new(i, 3).unwrap()).collect();
-        for id in 0..20 {
-            assert_eq!(parts.iter().filter(|p| p.owns(id)).count(), 1);
-        }
-        assert!(Partition::new(3, 3).is_err());
-        assert!(Partition::new(0, 0).is_err());
-    }
-
-    #[test]
     fn set_path_creates_objects_and_refuses_values_on_the_way() {
         let mut doc = serde_json::json!({"gains": {"eta": 3.0}, "noise": null});
-        set_path(&mut doc, "gains.kv", Value::from(10.0)).unwrap();
-        set_path(&mut doc, "noise.seed", Value::from(4)).unwrap();
+        assert_eq!(set_path(&mut doc, "gains.kv", Value::from(10.0)), None);
+        assert_eq!(set_path(&mut doc, "noise.seed", Value::from(4)), None);
         assert_eq!(doc["gains"]["eta"], 3.0);
         assert_eq!(doc["gains"]["kv"], 10.0);
         assert_eq!(doc["noise"]["seed"], 4);
         assert_eq!(
             set_path(&mut doc, "gains.eta.x", Value::from(1)),
-            Err("gains.eta".to_string())
+            Some("gains.eta".to_string())
         );
     }
 }

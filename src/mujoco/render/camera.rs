@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use super::{ffi, Data, Model};
+use crate::mujoco::{ffi, raw_slice, Data, Model};
 
 /// A free camera (`mjCAMERA_FREE`): it looks at `lookat` from `distance` away, from the direction
 /// given by `azimuth` and `elevation`, with the model's vertical field of view
@@ -80,6 +80,9 @@ pub enum CameraError {
         /// The far clipping plane, m.
         far: f64,
     },
+    /// MuJoCo could not allocate the state to place the arm in.
+    #[error("MuJoCo could not allocate a state to frame the motion (out of memory)")]
+    OutOfMemory,
 }
 
 impl Camera {
@@ -391,12 +394,7 @@ fn drawn_by_default(model: &Model, option: &ffi::mjvOption, i: usize) -> bool {
     let m = model.raw();
     let n = m.ngeom as usize;
     // SAFETY: geom_type and geom_group have ngeom entries.
-    let (types, groups) = unsafe {
-        (
-            super::raw_slice(m.geom_type, n),
-            super::raw_slice(m.geom_group, n),
-        )
-    };
+    let (types, groups) = unsafe { (raw_slice(m.geom_type, n), raw_slice(m.geom_group, n)) };
     let group = groups[i].clamp(0, ffi::mjNGROUP as i32 - 1) as usize;
     types[i] != ffi::mjtGeom__mjGEOM_PLANE as i32 && option.geomgroup[group] != 0
 }
@@ -418,10 +416,10 @@ where
         return Err(CameraError::NothingVisible);
     }
     // SAFETY: geom_rbound has ngeom entries.
-    let rbound = unsafe { super::raw_slice(model.raw().geom_rbound, ngeom) };
+    let rbound = unsafe { raw_slice(model.raw().geom_rbound, ngeom) };
 
     let nq = model.nq();
-    let mut data = Data::new(Arc::clone(model));
+    let mut data = Data::try_new(Arc::clone(model)).map_err(|_| CameraError::OutOfMemory)?;
     let mut spheres = Vec::new();
     for (index, q) in configurations.into_iter().enumerate() {
         let q = q.as_ref();

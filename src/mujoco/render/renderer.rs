@@ -7,18 +7,17 @@
 //! are flipped so that a [`Frame`] reads top-down like an image file.
 //!
 //! MuJoCo answers a failure inside `mjr_makeContext` (no OpenGL functions, a framebuffer it cannot
-//! make) with `mju_error`, whose hook ends the process (see [`super::install_handlers`]). So
+//! make) with `mju_error`, whose hook ends the process (see [`crate::mujoco::install_handlers`]). So
 //! [`Renderer::new`] first checks what MuJoCo would check: the OpenGL version and extensions, the
 //! frame size against the driver's limits, the shadow map against the largest texture, the
 //! number of textures. What remains is running out of memory.
 
 use std::sync::Arc;
 
-use super::egl::{egl_error_name, GlInfo};
-use super::{ffi, Camera, Data, GlContext, Model, Warning};
-
-/// Installing these gives a headless OpenGL context on Debian 12 (llvmpipe, no GPU needed).
-pub const EGL_PACKAGES: &str = "libegl1, libegl-mesa0 and libgl1-mesa-dri";
+use super::camera::Camera;
+use super::error::RenderError;
+use super::gl_context::{GlContext, GlInfo};
+use crate::mujoco::{ffi, Data, Model, Warning};
 
 /// MuJoCo's font scale for any text drawn into the frame (`mjFONTSCALE_100`: the size for a
 /// screen without DPI scaling, legible at 640 × 480).
@@ -27,117 +26,6 @@ const FONT_SCALE: i32 = ffi::mjtFontScale__mjFONTSCALE_100 as i32;
 /// Room in the scene beyond the model's own geoms: a second copy of every geom (a ghost arm)
 /// and MuJoCo's decorations.
 const EXTRA_GEOMS: usize = 1000;
-
-/// Why a frame cannot be rendered.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum RenderError {
-    /// There is no headless OpenGL on this machine: libEGL is missing, or gives no display
-    /// without a window system. Everything but rendering still works.
-    #[error(
-        "EGL is unavailable: {reason}; headless rendering needs the Debian packages {EGL_PACKAGES}"
-    )]
-    EglUnavailable {
-        /// What is missing, in one line.
-        reason: String,
-    },
-    /// An EGL call failed.
-    #[error("{call} failed: {}", egl_error_name(*code))]
-    Egl {
-        /// The call, e.g. `eglCreateContext`.
-        call: &'static str,
-        /// `eglGetError()` right after it.
-        code: i32,
-    },
-    /// The OpenGL context lacks what MuJoCo's renderer needs.
-    #[error("MuJoCo's renderer needs OpenGL 1.5 with GL_ARB_framebuffer_object and GL_ARB_vertex_buffer_object; this context ({info}) lacks {missing}")]
-    GlUnsupported {
-        /// The driver's renderer and version.
-        info: String,
-        /// What it lacks, comma-separated.
-        missing: String,
-    },
-    /// A frame must have at least one pixel.
-    #[error("a frame must be at least 1 × 1 pixel, not {width} × {height}")]
-    EmptyFrame {
-        /// Width asked for, pixels.
-        width: u32,
-        /// Height asked for, pixels.
-        height: u32,
-    },
-    /// The frame is larger than the driver's framebuffer or viewport.
-    #[error("a {width} × {height} frame is larger than this OpenGL ({info}) renders: at most {max_width} × {max_height} pixels")]
-    FrameTooLarge {
-        /// Width asked for, pixels.
-        width: u32,
-        /// Height asked for, pixels.
-        height: u32,
-        /// The largest width, pixels.
-        max_width: u32,
-        /// The largest height, pixels.
-        max_height: u32,
-        /// The driver's renderer and version.
-        info: String,
-    },
-    /// The shadow map is larger than the driver's largest texture.
-    #[error("a shadow map of {size} pixels (<visual><quality shadowsize>) is more than the largest texture this OpenGL ({info}) makes, {max}")]
-    ShadowTooLarge {
-        /// The shadow map's side, pixels.
-        size: u32,
-        /// `GL_MAX_TEXTURE_SIZE`, pixels.
-        max: i32,
-        /// The driver's renderer and version.
-        info: String,
-    },
-    /// The model has more textures than MuJoCo's renderer holds.
-    #[error("the model has {count} textures; MuJoCo's renderer holds at most {max}")]
-    TooManyTextures {
-        /// `ntex`.
-        count: usize,
-        /// `mjMAXTEXTURE`.
-        max: usize,
-    },
-    /// The state given belongs to another model than the renderer's (another `Arc`, even of
-    /// the same file: the renderer's meshes and textures were uploaded from its own).
-    #[error(
-        "the state belongs to another model than the renderer's; make it from the renderer's model"
-    )]
-    ForeignData,
-    /// The scene holds fewer geoms than this state draws (MuJoCo's `mjWARN_VGEOMFULL`): a frame
-    /// would miss some.
-    #[error(
-        "the scene holds {max_geoms} geoms and this state draws more; the frame would miss some"
-    )]
-    SceneFull {
-        /// The scene's capacity.
-        max_geoms: usize,
-    },
-    /// MuJoCo made no offscreen framebuffer (it makes none of size 0).
-    #[error("MuJoCo made no offscreen framebuffer")]
-    NoOffscreenBuffer,
-    /// OpenGL reported an error while rendering (e.g. out of memory).
-    #[error("OpenGL error {code:#06x} while rendering ({info})")]
-    Gl {
-        /// `glGetError()`.
-        code: i32,
-        /// The driver's renderer and version.
-        info: String,
-    },
-}
-
-impl RenderError {
-    /// `true` when this machine cannot render at all (no EGL, EGL refuses a context, or the
-    /// OpenGL is too old): a caller should then skip what needs frames, say why in one line,
-    /// and carry on. `false` for errors in what was asked (a frame size, a model, a state).
-    pub fn is_unavailable(&self) -> bool {
-        matches!(
-            self,
-            RenderError::EglUnavailable { .. }
-                | RenderError::Egl { .. }
-                | RenderError::GlUnsupported { .. }
-        )
-    }
-}
 
 /// An RGB image, 8 bits per channel, rows top-down, pixels left to right: `3 · width · height`
 /// bytes.
@@ -312,14 +200,17 @@ impl Renderer {
         // the context; a copy with the numbers asked for serves that one call (the context keeps
         // no pointer to it).
         let sized;
-        let for_context: &Model = if model.offscreen_size() == (width, height)
-            && Quality::of_model(&model) == quality
-        {
-            &model
-        } else {
-            sized = model.with_render_buffers(width, height, quality.samples, quality.shadow_size);
-            &sized
-        };
+        let for_context: &Model =
+            if model.offscreen_size() == (width, height) && Quality::of_model(&model) == quality {
+                &model
+            } else {
+                sized = model
+                    .with_render_buffers(width, height, quality.samples, quality.shadow_size)
+                    .map_err(|_| RenderError::OutOfMemory {
+                        what: "a copy of the model",
+                    })?;
+                &sized
+            };
         // SAFETY: option, scene and context are writable and set to MuJoCo's defaults before
         // use; mjv_makeScene allocates `max_geoms` geoms for a valid model (mju_error, which
         // ends the process, if memory runs out). mjr_makeContext runs with this renderer's
@@ -551,7 +442,7 @@ impl Renderer {
         // SAFETY: `geoms` holds `maxgeom` = `max_geoms` initialised entries after mjv_makeScene;
         // entries first..last were just written by mjv_addGeoms; the scene is borrowed
         // exclusively.
-        let added = unsafe { super::raw_slice_mut(self.scene.geoms, last) };
+        let added = unsafe { crate::mujoco::raw_slice_mut(self.scene.geoms, last) };
         for geom in &mut added[first..] {
             geom.rgba = GHOST_RGBA;
             geom.emission = 0.0;

@@ -1,42 +1,63 @@
-//! A run on the MuJoCo plant together with its physical checks, as the command line and the tests
-//! use it: the scenario's pieces built for the plant, the loop of [`crate::experiment`], plus, at
-//! the iterations a [`DhatCheck`] names, how far the learned d̂ is from the torque the controller's
-//! model is missing ([`crate::analysis::MissingTorque`]).
-
-use std::sync::Arc;
+//! One run on any plant together with its physical checks, as the command line, the studies and
+//! the tests use it: the plan's pieces on a plant the factory makes, the loop of
+//! [`crate::experiment`], plus, at the iterations a [`DhatCheck`] names, how far the learned d̂ is
+//! from the torque the controller's model is missing ([`crate::analysis::MissingTorque`], on the
+//! plant's own inverse dynamics), and what the run noticed.
 
 use serde::Serialize;
 
 use crate::analysis::MissingTorque;
 use crate::control::{Controller, TorqueLimits};
-pub use crate::experiment::RunError;
-use crate::experiment::{self, IterationStats, JointSeries, RunOutcome, RunSetup, Trace};
-use crate::mujoco::Model;
-use crate::plant::{MujocoPlant, Plant};
-use crate::scenario::ValidScenario;
+use crate::experiment::{self, IterationStats, JointSeries, RunOutcome, SetupError, Trace};
+use crate::plant::{ArmInfo, PlantError, PlantFactory, PlantWarning};
+use crate::scenario::{BuildError, Nominal, RunPlan, ValidScenario};
+
+/// Why a run could not start.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunError {
+    /// The scenario cannot be planned on this plant.
+    #[error(transparent)]
+    Build(#[from] BuildError),
+    /// The plant could not be made.
+    #[error("plant: {0}")]
+    Plant(#[from] PlantError),
+    /// The plant, controller and setup do not fit together.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+}
+
+impl From<crate::scenario::InvalidValue> for RunError {
+    fn from(e: crate::scenario::InvalidValue) -> Self {
+        RunError::Build(e.into())
+    }
+}
 
 /// The outcome of [`run`].
 #[derive(Debug, Clone, Serialize)]
-pub struct Study {
+pub struct CheckedRun {
     /// Per-iteration figures and divergence.
     #[serde(flatten)]
     pub outcome: RunOutcome,
     /// Per iteration run, ‖d̂_k − d*_k‖ / ‖d*_k‖ (see [`MissingTorque`]); `None` at an iteration
     /// the [`DhatCheck`] skips and at a diverged one.
     pub dhat_error: Vec<Option<f64>>,
-    /// MuJoCo warnings of the last iteration that did not stop the run, as (name, count).
-    pub mujoco_warnings: Vec<(&'static str, u32)>,
+    /// The plant's warnings in the last iteration that did not stop the run.
+    pub plant_warnings: Vec<PlantWarning>,
     /// The controller's torque limits [lower, upper] per joint, N·m; `None` = unlimited.
     pub torque_limits: Option<Vec<[f64; 2]>>,
     /// What the run noticed that is not an error (see [`RunWarning`]).
     pub warnings: Vec<RunWarning>,
+    /// Which model the controller held (`None` for one given in code).
+    #[serde(skip)]
+    pub nominal: Option<Nominal>,
 }
 
 /// At which iterations [`run`] checks d̂ against the torque the controller's model is missing
-/// ([`MissingTorque`]). The check calls `mj_inverse` at every sample of the iteration it checks,
-/// which costs about a quarter of that iteration's own simulation; it reads the recorded trace
-/// and changes nothing else of the run, and an iteration it checks gets the same value, to the
-/// bit, whatever the schedule.
+/// ([`MissingTorque`]). The check calls the plant's inverse dynamics (MuJoCo's `mj_inverse`) at
+/// every sample of the iteration it checks, which costs about a quarter of that iteration's own
+/// simulation; it reads the recorded trace and changes nothing else of the run, and an iteration
+/// it checks gets the same value, to the bit, whatever the schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[non_exhaustive]
@@ -98,12 +119,18 @@ pub enum RunWarning {
         /// Samples of k = 1 at which the joint was saturated.
         saturated_samples: u32,
     },
-    /// The learning law could not make some of its updates (see
-    /// [`crate::control::LearningLaw::trouble`]).
+    /// The learning law could not make some of its updates, or changed itself (see
+    /// [`crate::experiment::LearningLog`]).
     #[error("{message}")]
     Learning {
-        /// What failed, in one line.
+        /// What happened, in one line.
         message: String,
+    },
+    /// The plant offers no inverse dynamics, so d̂ was not checked.
+    #[error("d̂ was not checked: {reason}")]
+    NoDhatCheck {
+        /// Why, in one line.
+        reason: String,
     },
     /// The plant's motor clamps harder than the controller knows, so the torque applied is not
     /// always the one the controller recorded.
@@ -124,21 +151,18 @@ pub enum RunWarning {
     },
 }
 
-/// The model the plant is built from: `model` itself, or without its motors' limits when the
-/// scenario ignores them (`limits.from_models` false).
-pub fn plant_model(scenario: &ValidScenario, model: &Arc<Model>) -> Arc<Model> {
-    if scenario.limits.from_models {
-        Arc::clone(model)
-    } else {
-        Arc::new(model.without_actuator_limits())
-    }
-}
-
 /// The warnings about limits known before a run: the plant clamping harder than the controller.
-fn limit_warnings(model: &Model, controller: Option<&TorqueLimits>) -> Vec<RunWarning> {
+fn limit_warnings(
+    arm: &ArmInfo,
+    clamps: bool,
+    controller: Option<&TorqueLimits>,
+) -> Vec<RunWarning> {
     let mut out = Vec::new();
-    for (j, a) in model.actuators().iter().enumerate() {
-        let Some([lo, hi]) = a.torque_range() else {
+    if !clamps {
+        return out;
+    }
+    for (j, joint) in arm.joints.iter().enumerate() {
+        let Some([lo, hi]) = joint.torque_limit.range else {
             continue;
         };
         let harder = match controller.map(|c| c.range(j)) {
@@ -180,97 +204,95 @@ fn demand_warnings(first: &IterationStats, limits: &TorqueLimits) -> Vec<RunWarn
     out
 }
 
-/// The plant, controller and setup of `scenario` on `model`, ready for [`experiment::run`]. The
-/// plant's model is [`plant_model`]'s.
+/// Runs `scenario` on a plant `arm` makes, without the d̂ check.
 ///
 /// # Errors
-/// The plant is not an arm, the nominal model cannot be built for it, a per-joint value does
-/// not fit its n, or the trajectory leaves a joint's range.
-pub fn pieces(
-    scenario: &ValidScenario,
-    model: &Arc<Model>,
-) -> Result<(MujocoPlant, Box<dyn Controller>, RunSetup), RunError> {
-    let plant = MujocoPlant::new(plant_model(scenario, model))?;
-    let controller = scenario.controller(scenario.nominal_model(model)?)?;
-    let setup = scenario.setup(plant.dof())?;
-    check_joint_ranges(scenario, model)?;
-    Ok((plant, Box::new(controller), setup))
-}
-
-/// The desired trajectory must stay inside every limited joint's range (MJCF `range`), sampled
-/// at the control period.
-fn check_joint_ranges(scenario: &ValidScenario, model: &Model) -> Result<(), RunError> {
-    let ranges = model.joint_ranges();
-    if ranges.iter().all(Option::is_none) {
-        return Ok(());
-    }
-    let trajectory = scenario.trajectory(ranges.len())?;
-    for i in 0..=scenario.steps() {
-        let t = i as f64 * scenario.dt;
-        let q = trajectory.at(t).q;
-        for (j, range) in ranges.iter().enumerate() {
-            if let Some([lo, hi]) = *range {
-                if !(lo..=hi).contains(&q[j]) {
-                    return Err(RunError::Scenario(crate::scenario::InvalidValue {
-                        key: "trajectory".into(),
-                        value: format!("q_d{} = {:.6} rad at t = {t} s", j + 1, q[j]),
-                        expected: format!(
-                            "a motion inside joint {}'s range [{lo}, {hi}] of the plant model",
-                            j + 1
-                        ),
-                    }));
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Runs `scenario` on `model` (which must pass [`crate::plant::check_arm_model`]) without the d̂
-/// check.
-///
-/// # Errors
-/// As [`pieces`].
+/// The scenario cannot be planned on the plant, or the plant cannot be made.
 pub fn run_outcome(
     scenario: &ValidScenario,
-    model: &Arc<Model>,
+    arm: &dyn PlantFactory,
     on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
 ) -> Result<RunOutcome, RunError> {
-    let (mut plant, mut controller, setup) = pieces(scenario, model)?;
+    outcome_of(scenario.plan(arm.info())?, arm, on_iteration)
+}
+
+/// Runs `plan` on a plant `arm` makes, without the d̂ check.
+///
+/// # Errors
+/// The plant cannot be made, or does not fit the plan.
+pub fn outcome_of(
+    mut plan: RunPlan,
+    arm: &dyn PlantFactory,
+    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
+) -> Result<RunOutcome, RunError> {
+    let mut plant = arm.plant(plan.plant)?;
     Ok(experiment::run(
-        &mut plant,
-        controller.as_mut(),
-        &setup,
+        plant.as_mut(),
+        &mut plan.controller,
+        &plan.setup,
         on_iteration,
     )?)
 }
 
-/// Runs `scenario` on `model` (which must pass [`crate::plant::check_arm_model`]), checking d̂ at
-/// the iterations `check` names; `on_iteration` sees each iteration's figures and trace as it
-/// completes.
+/// Runs `scenario` on a plant `arm` makes, checking d̂ at the iterations `check` names;
+/// `on_iteration` sees each iteration's figures and trace as it completes.
 ///
 /// # Errors
-/// As [`pieces`].
-pub fn run(
+/// The scenario cannot be planned on the plant, or the plant cannot be made.
+pub fn run_scenario(
     scenario: &ValidScenario,
-    model: &Arc<Model>,
+    arm: &dyn PlantFactory,
     check: DhatCheck,
     on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
-) -> Result<Study, RunError> {
-    let (mut plant, mut controller, setup) = pieces(scenario, model)?;
-    let plant_model = plant_model(scenario, model);
-    let mut warnings = limit_warnings(&plant_model, controller.torque_limits());
-    let mut checker = MissingTorque::new(plant_model, scenario.nominal_model(model)?);
-    let mut scratch = JointSeries::with_capacity(plant.dof(), scenario.steps() + 1);
-    let mut dhat_error = Vec::with_capacity(scenario.iterations.min(100_000));
+) -> Result<CheckedRun, RunError> {
+    run(scenario.plan(arm.info())?, arm, check, on_iteration)
+}
+
+/// Runs `plan` on a plant `arm` makes, checking d̂ at the iterations `check` names;
+/// `on_iteration` sees each iteration's figures and trace as it completes.
+///
+/// # Errors
+/// The plant cannot be made, or does not fit the plan.
+pub fn run(
+    plan: RunPlan,
+    arm: &dyn PlantFactory,
+    check: DhatCheck,
+    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
+) -> Result<CheckedRun, RunError> {
+    let RunPlan {
+        mut controller,
+        setup,
+        nominal,
+        nominal_source,
+        plant: options,
+        ..
+    } = plan;
+    let mut plant = arm.plant(options)?;
+    let mut warnings = limit_warnings(arm.info(), options.motor_limits, controller.torque_limits());
+    let mut checker = match (check, arm.inverse_dynamics()) {
+        (DhatCheck::Off, _) => None,
+        (_, Ok(inverse)) => Some(MissingTorque::new(inverse, nominal)),
+        (_, Err(e)) => {
+            warnings.push(RunWarning::NoDhatCheck {
+                reason: e.to_string(),
+            });
+            None
+        }
+    };
+    let (n, iterations, dt) = (plant.dof(), setup.iterations, plant.dt());
+    let mut scratch = JointSeries::with_capacity(n, setup.steps + 1);
+    let mut dhat_error = Vec::with_capacity(iterations.min(100_000));
     let outcome = experiment::run(
-        &mut plant,
-        controller.as_mut(),
+        plant.as_mut(),
+        &mut controller,
         &setup,
         &mut |stats, trace| {
-            let checked = !stats.diverged && check.checks(stats.k, scenario.iterations);
-            dhat_error
-                .push(checked.then(|| checker.relative_error(trace, scenario.dt, &mut scratch)));
+            let checked = !stats.diverged && check.checks(stats.k, iterations);
+            let error = match (&mut checker, checked) {
+                (Some(checker), true) => Some(checker.relative_error(trace, dt, &mut scratch)),
+                _ => None,
+            };
+            dhat_error.push(error);
             on_iteration(stats, trace);
         },
     )?;
@@ -278,15 +300,16 @@ pub fn run(
     if let (Some(limits), Some(first)) = (limits, outcome.iterations.first()) {
         warnings.extend(demand_warnings(first, limits));
     }
-    if let Some(message) = controller.learning_trouble() {
+    if let Some(message) = outcome.learning.summary() {
         warnings.push(RunWarning::Learning { message });
     }
-    Ok(Study {
-        outcome,
+    Ok(CheckedRun {
         dhat_error,
-        mujoco_warnings: plant.warnings(),
+        plant_warnings: plant.warnings(),
         torque_limits: limits.map(TorqueLimits::ranges),
         warnings,
+        outcome,
+        nominal: nominal_source,
     })
 }
 

@@ -106,7 +106,7 @@ impl Video {
                 expected: "1 to 240 frames per second",
             });
         }
-        let tmp = super::temp_beside(path).map_err(|source| VideoError::Write {
+        let tmp = crate::report::temp_beside(path).map_err(|source| VideoError::Write {
             path: path.to_path_buf(),
             source,
         })?;

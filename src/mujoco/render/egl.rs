@@ -28,21 +28,20 @@
 
 use std::ffi::{c_char, c_void, CStr};
 use std::fmt;
-use std::marker::PhantomData;
 use std::sync::OnceLock;
 
-use super::render::RenderError;
+use super::error::{egl_error_name, RenderError};
 
 type EglDisplay = *mut c_void;
 type EglConfig = *mut c_void;
-type EglContext = *mut c_void;
+pub(super) type EglContext = *mut c_void;
 type EglSurface = *mut c_void;
 type EglDevice = *mut c_void;
 type EglInt = i32;
 type EglEnum = u32;
 type EglBoolean = u32;
 
-const EGL_NONE: EglInt = 0x3038;
+pub(super) const EGL_NONE: EglInt = 0x3038;
 const EGL_RED_SIZE: EglInt = 0x3024;
 const EGL_GREEN_SIZE: EglInt = 0x3023;
 const EGL_BLUE_SIZE: EglInt = 0x3022;
@@ -53,50 +52,26 @@ const EGL_SURFACE_TYPE: EglInt = 0x3033;
 const EGL_PBUFFER_BIT: EglInt = 0x0001;
 const EGL_RENDERABLE_TYPE: EglInt = 0x3040;
 const EGL_OPENGL_BIT: EglInt = 0x0008;
-const EGL_OPENGL_API: EglEnum = 0x30A2;
+pub(super) const EGL_OPENGL_API: EglEnum = 0x30A2;
 const EGL_EXTENSIONS: EglInt = 0x3055;
 const EGL_PLATFORM_SURFACELESS_MESA: EglEnum = 0x31DD;
 const EGL_PLATFORM_DEVICE_EXT: EglEnum = 0x313F;
-const EGL_FALSE: EglBoolean = 0;
+pub(super) const EGL_FALSE: EglBoolean = 0;
 
-const GL_VENDOR: u32 = 0x1F00;
-const GL_RENDERER: u32 = 0x1F01;
-const GL_VERSION: u32 = 0x1F02;
-const GL_EXTENSIONS: u32 = 0x1F03;
-const GL_NUM_EXTENSIONS: u32 = 0x821D;
-const GL_MAX_TEXTURE_SIZE: u32 = 0x0D33;
-const GL_MAX_VIEWPORT_DIMS: u32 = 0x0D3A;
-const GL_MAX_RENDERBUFFER_SIZE: u32 = 0x84E8;
+pub(super) const GL_VENDOR: u32 = 0x1F00;
+pub(super) const GL_RENDERER: u32 = 0x1F01;
+pub(super) const GL_VERSION: u32 = 0x1F02;
+pub(super) const GL_EXTENSIONS: u32 = 0x1F03;
+pub(super) const GL_NUM_EXTENSIONS: u32 = 0x821D;
+pub(super) const GL_MAX_TEXTURE_SIZE: u32 = 0x0D33;
+pub(super) const GL_MAX_VIEWPORT_DIMS: u32 = 0x0D3A;
+pub(super) const GL_MAX_RENDERBUFFER_SIZE: u32 = 0x84E8;
 
 /// The one library name glvnd and Mesa install (Debian's `libegl1`).
 const LIBRARY: &str = "libEGL.so.1";
 
 /// At most this many EGL devices are tried on the device platform.
 const MAX_DEVICES: usize = 16;
-
-/// The name of an EGL error code, e.g. `EGL_BAD_MATCH (0x3009)`.
-pub(super) fn egl_error_name(code: i32) -> String {
-    let name = match code {
-        0x3000 => "EGL_SUCCESS",
-        0x3001 => "EGL_NOT_INITIALIZED",
-        0x3002 => "EGL_BAD_ACCESS",
-        0x3003 => "EGL_BAD_ALLOC",
-        0x3004 => "EGL_BAD_ATTRIBUTE",
-        0x3005 => "EGL_BAD_CONFIG",
-        0x3006 => "EGL_BAD_CONTEXT",
-        0x3007 => "EGL_BAD_CURRENT_SURFACE",
-        0x3008 => "EGL_BAD_DISPLAY",
-        0x3009 => "EGL_BAD_MATCH",
-        0x300A => "EGL_BAD_NATIVE_PIXMAP",
-        0x300B => "EGL_BAD_NATIVE_WINDOW",
-        0x300C => "EGL_BAD_PARAMETER",
-        0x300D => "EGL_BAD_SURFACE",
-        0x300E => "EGL_CONTEXT_LOST",
-        0x322B => "EGL_BAD_DEVICE_EXT",
-        _ => "unknown EGL error",
-    };
-    format!("{name} ({code:#06x})")
-}
 
 /// Which EGL platform the display comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -116,41 +91,6 @@ impl fmt::Display for EglPlatform {
             EglPlatform::Device => "EGL device platform",
         })
     }
-}
-
-/// What OpenGL a [`GlContext`] is: the driver's own strings.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct GlInfo {
-    /// `GL_VENDOR`, e.g. `Mesa/X.org`.
-    pub vendor: String,
-    /// `GL_RENDERER`, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
-    pub renderer: String,
-    /// `GL_VERSION`, e.g. `4.5 (Compatibility Profile) Mesa 22.3.6`.
-    pub version: String,
-    /// Where the display came from.
-    pub platform: EglPlatform,
-}
-
-impl fmt::Display for GlInfo {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}, OpenGL {}, {}",
-            self.renderer, self.version, self.platform
-        )
-    }
-}
-
-/// The driver's limits that decide whether MuJoCo's offscreen buffers can be made (MuJoCo ends
-/// the process, through its error hook, when they cannot: so they are checked first).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct GlLimits {
-    /// `GL_MAX_RENDERBUFFER_SIZE`, pixels.
-    pub(super) renderbuffer: i32,
-    /// `GL_MAX_TEXTURE_SIZE`, pixels (the shadow map is a texture).
-    pub(super) texture: i32,
-    /// `GL_MAX_VIEWPORT_DIMS`, pixels.
-    pub(super) viewport: [i32; 2],
 }
 
 type GetProcAddress = unsafe extern "C" fn(*const c_char) -> *mut c_void;
@@ -180,31 +120,31 @@ type GlGetIntegerv = unsafe extern "C" fn(u32, *mut i32);
 
 /// The EGL and GL functions used here, resolved from libEGL.
 #[derive(Clone, Copy)]
-struct Api {
-    get_proc_address: GetProcAddress,
-    get_error: GetError,
-    query_string: QueryString,
-    initialize: Initialize,
-    choose_config: ChooseConfig,
-    bind_api: BindApi,
-    create_context: CreateContext,
-    destroy_context: DestroyContext,
-    make_current: MakeCurrent,
-    get_current_context: GetCurrentContext,
-    release_thread: ReleaseThread,
-    gl_get_string: GlGetString,
-    gl_get_stringi: GlGetStringi,
-    gl_get_integerv: GlGetIntegerv,
+pub(super) struct Api {
+    pub(super) get_proc_address: GetProcAddress,
+    pub(super) get_error: GetError,
+    pub(super) query_string: QueryString,
+    pub(super) initialize: Initialize,
+    pub(super) choose_config: ChooseConfig,
+    pub(super) bind_api: BindApi,
+    pub(super) create_context: CreateContext,
+    pub(super) destroy_context: DestroyContext,
+    pub(super) make_current: MakeCurrent,
+    pub(super) get_current_context: GetCurrentContext,
+    pub(super) release_thread: ReleaseThread,
+    pub(super) gl_get_string: GlGetString,
+    pub(super) gl_get_stringi: GlGetStringi,
+    pub(super) gl_get_integerv: GlGetIntegerv,
 }
 
 /// The EGL library and the headless display, made once per process.
-struct Egl {
+pub(super) struct Egl {
     /// Kept open for the life of the process (see the module docs); never read again.
     _library: libloading::Library,
-    api: Api,
-    display: EglDisplay,
-    config: EglConfig,
-    platform: EglPlatform,
+    pub(super) api: Api,
+    pub(super) display: EglDisplay,
+    pub(super) config: EglConfig,
+    pub(super) platform: EglPlatform,
 }
 
 // SAFETY: EGL 1.4 and later are thread-safe (EGL 1.5 §3.2: every EGL function may be called from
@@ -218,7 +158,7 @@ static EGL: OnceLock<Result<Egl, RenderError>> = OnceLock::new();
 
 /// The process's EGL display, made on first use; the same error every time if it cannot be made
 /// (nothing about the machine changes while the process runs).
-fn egl() -> Result<&'static Egl, RenderError> {
+pub(super) fn egl() -> Result<&'static Egl, RenderError> {
     EGL.get_or_init(Egl::load).as_ref().map_err(Clone::clone)
 }
 
@@ -258,6 +198,17 @@ unsafe fn proc_address<T: Copy>(get: GetProcAddress, name: &str) -> Option<T> {
     let p = unsafe { get(c_name.as_ptr().cast()) };
     // SAFETY: non-null, a function of signature T (the caller vouches), and T is pointer-sized.
     (!p.is_null()).then(|| unsafe { std::mem::transmute_copy::<*mut c_void, T>(&p) })
+}
+
+/// Why one display could not be initialised, in a few words (one of the reasons
+/// [`RenderError::EglUnavailable`] lists).
+#[derive(Debug)]
+struct NoDisplay(String);
+
+impl fmt::Display for NoDisplay {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
 }
 
 fn has_extension(list: &str, name: &str) -> bool {
@@ -344,14 +295,17 @@ impl Api {
     }
 
     /// Initialises a display `eglGetPlatformDisplayEXT` returned, or says why it cannot be.
-    fn initialize(&self, display: EglDisplay) -> Result<(), String> {
+    fn initialize(&self, display: EglDisplay) -> Result<(), NoDisplay> {
         if display.is_null() {
-            return Err(format!("no display ({})", self.last_error()));
+            return Err(NoDisplay(format!("no display ({})", self.last_error())));
         }
         let (mut major, mut minor) = (0, 0);
         // SAFETY: a display handle from eglGetPlatformDisplayEXT; the out-pointers are valid.
         if unsafe { (self.initialize)(display, &mut major, &mut minor) } == EGL_FALSE {
-            return Err(format!("eglInitialize failed ({})", self.last_error()));
+            return Err(NoDisplay(format!(
+                "eglInitialize failed ({})",
+                self.last_error()
+            )));
         }
         Ok(())
     }
@@ -485,7 +439,7 @@ impl Egl {
         })
     }
 
-    fn error(&self, call: &'static str) -> RenderError {
+    pub(super) fn error(&self, call: &'static str) -> RenderError {
         RenderError::Egl {
             call,
             // SAFETY: eglGetError has no preconditions; it reads this thread's last error.
@@ -494,277 +448,14 @@ impl Egl {
     }
 }
 
-/// An OpenGL context made from EGL with no window and no display server, current on the thread
-/// that made it. Owns the EGL context and destroys it on drop.
-///
-/// Neither `Send` nor `Sync`: an EGL context is current on one thread at a time, and the OpenGL
-/// calls MuJoCo makes go to the context current on the calling thread. Make one per thread that
-/// renders.
-pub struct GlContext {
-    egl: &'static Egl,
-    context: EglContext,
-    info: GlInfo,
-    limits: GlLimits,
-    /// Not Send, not Sync (see the type's docs).
-    _one_thread: PhantomData<*mut ()>,
-}
-
-impl fmt::Debug for GlContext {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("GlContext")
-            .field("info", &self.info)
-            .field("limits", &self.limits)
-            .finish_non_exhaustive()
-    }
-}
-
-impl GlContext {
-    /// Makes a compatibility-profile OpenGL context on the process's headless EGL display (made
-    /// on the first call; see the module docs) and makes it current on this thread.
-    ///
-    /// # Errors
-    /// [`RenderError::EglUnavailable`] when libEGL cannot be loaded or gives no headless display
-    /// (the message names what is missing); [`RenderError::Egl`] when EGL refuses the context;
-    /// [`RenderError::GlUnsupported`] when the context lacks what MuJoCo's renderer needs.
-    pub fn new() -> Result<GlContext, RenderError> {
-        let egl = egl()?;
-        // SAFETY: eglBindAPI sets this thread's client API; EGL_OPENGL_API is a valid value.
-        if unsafe { (egl.api.bind_api)(EGL_OPENGL_API) } == EGL_FALSE {
-            return Err(egl.error("eglBindAPI(EGL_OPENGL_API)"));
-        }
-        let attributes = [EGL_NONE];
-        // SAFETY: the display is initialised, the config is one of its own, there is no share
-        // context, and the attribute list ends in EGL_NONE.
-        let context = unsafe {
-            (egl.api.create_context)(
-                egl.display,
-                egl.config,
-                std::ptr::null_mut(),
-                attributes.as_ptr(),
-            )
-        };
-        if context.is_null() {
-            return Err(egl.error("eglCreateContext"));
-        }
-        let mut made = GlContext {
-            egl,
-            context,
-            info: GlInfo {
-                vendor: String::new(),
-                renderer: String::new(),
-                version: String::new(),
-                platform: egl.platform,
-            },
-            limits: GlLimits {
-                renderbuffer: 0,
-                texture: 0,
-                viewport: [0, 0],
-            },
-            _one_thread: PhantomData,
-        };
-        // From here on `made` destroys the context if anything fails.
-        made.make_current()?;
-        made.info.vendor = made.gl_string(GL_VENDOR);
-        made.info.renderer = made.gl_string(GL_RENDERER);
-        made.info.version = made.gl_string(GL_VERSION);
-        made.check_mujoco_requirements()?;
-        made.limits = GlLimits {
-            renderbuffer: made.gl_integers::<1>(GL_MAX_RENDERBUFFER_SIZE)[0],
-            texture: made.gl_integers::<1>(GL_MAX_TEXTURE_SIZE)[0],
-            viewport: made.gl_integers::<2>(GL_MAX_VIEWPORT_DIMS),
-        };
-        Ok(made)
-    }
-
-    /// Makes this context current on the calling thread (a no-op when it already is), so that
-    /// OpenGL calls, MuJoCo's among them, go to it.
-    ///
-    /// # Errors
-    /// [`RenderError::Egl`] when EGL refuses (the context is current on another thread, or lost).
-    pub fn make_current(&self) -> Result<(), RenderError> {
-        let egl = self.egl;
-        // SAFETY: eglGetCurrentContext has no preconditions.
-        if unsafe { (egl.api.get_current_context)() } == self.context {
-            return Ok(());
-        }
-        // SAFETY: the display is initialised and the context is this display's, alive until drop;
-        // no surfaces (EGL_KHR_surfaceless_context, which Mesa and NVIDIA offer).
-        let ok = unsafe {
-            (egl.api.make_current)(
-                egl.display,
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-                self.context,
-            )
-        };
-        if ok == EGL_FALSE {
-            return Err(egl.error("eglMakeCurrent"));
-        }
-        Ok(())
-    }
-
-    /// Makes no context current on the calling thread, so that OpenGL calls go nowhere (glvnd
-    /// sends them to no-op functions).
-    pub(super) fn release_current(&self) {
-        let egl = self.egl;
-        // SAFETY: releasing (no surfaces, no context) is valid on an initialised display at any
-        // time; a failure leaves the thread as it was, which the caller tolerates.
-        unsafe {
-            (egl.api.make_current)(
-                egl.display,
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-                std::ptr::null_mut(),
-            )
-        };
-    }
-
-    /// The driver's vendor, renderer and version strings, and the EGL platform.
-    pub fn info(&self) -> &GlInfo {
-        &self.info
-    }
-
-    pub(super) fn limits(&self) -> GlLimits {
-        self.limits
-    }
-
-    /// `glGetString(name)`, or empty if the driver returns null. The context must be current.
-    fn gl_string(&self, name: u32) -> String {
-        // SAFETY: the context is current on this thread (callers make it so); glGetString
-        // returns null or a static NUL-terminated string.
-        let p = unsafe { (self.egl.api.gl_get_string)(name) };
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: non-null and NUL-terminated, owned by the driver.
-            unsafe { CStr::from_ptr(p.cast()) }
-                .to_string_lossy()
-                .into_owned()
-        }
-    }
-
-    /// `glGetIntegerv(name)` for a parameter of `N` values. The context must be current.
-    fn gl_integers<const N: usize>(&self, name: u32) -> [i32; N] {
-        let mut values = [0; N];
-        // SAFETY: the context is current; every name passed here has exactly N values.
-        unsafe { (self.egl.api.gl_get_integerv)(name, values.as_mut_ptr()) };
-        values
-    }
-
-    /// The GL extensions, through `glGetStringi` on OpenGL 3.0 and later and the one string
-    /// before. The context must be current.
-    fn gl_extensions(&self, major: u32) -> Vec<String> {
-        if major < 3 {
-            return self
-                .gl_string(GL_EXTENSIONS)
-                .split_ascii_whitespace()
-                .map(str::to_string)
-                .collect();
-        }
-        let n = self.gl_integers::<1>(GL_NUM_EXTENSIONS)[0].max(0) as u32;
-        (0..n)
-            .filter_map(|i| {
-                // SAFETY: the context is current and i < GL_NUM_EXTENSIONS.
-                let p = unsafe { (self.egl.api.gl_get_stringi)(GL_EXTENSIONS, i) };
-                // SAFETY: non-null, NUL-terminated, owned by the driver.
-                (!p.is_null()).then(|| {
-                    unsafe { CStr::from_ptr(p.cast()) }
-                        .to_string_lossy()
-                        .into_owned()
-                })
-            })
-            .collect()
-    }
-
-    /// What `mjr_makeContext` checks and answers with `mju_error` (which ends the process):
-    /// OpenGL 1.5 or later with ARB_framebuffer_object and ARB_vertex_buffer_object, as its
-    /// glad loader sees them (the extension names, not the core version).
-    fn check_mujoco_requirements(&self) -> Result<(), RenderError> {
-        let (major, minor) = parse_gl_version(&self.info.version);
-        let extensions = self.gl_extensions(major);
-        let mut missing: Vec<&str> = ["GL_ARB_framebuffer_object", "GL_ARB_vertex_buffer_object"]
-            .into_iter()
-            .filter(|name| !extensions.iter().any(|e| e == name))
-            .collect();
-        if (major, minor) < (1, 5) {
-            missing.insert(0, "OpenGL 1.5");
-        }
-        if missing.is_empty() {
-            Ok(())
-        } else {
-            Err(RenderError::GlUnsupported {
-                info: self.info.to_string(),
-                missing: missing.join(", "),
-            })
-        }
-    }
-}
-
-/// The leading `major.minor` of a `GL_VERSION` string (`4.5 (Compatibility Profile) Mesa 22.3.6`),
-/// or (0, 0).
-fn parse_gl_version(version: &str) -> (u32, u32) {
-    let mut parts = version
-        .split(|c: char| !c.is_ascii_digit())
-        .map(|p| p.parse::<u32>().ok());
-    match (parts.next().flatten(), parts.next().flatten()) {
-        (Some(major), Some(minor)) => (major, minor),
-        _ => (0, 0),
-    }
-}
-
-impl Drop for GlContext {
-    fn drop(&mut self) {
-        let egl = self.egl;
-        // Released first, so that eglDestroyContext frees it now rather than when the thread next
-        // changes contexts.
-        // SAFETY: eglGetCurrentContext has no preconditions.
-        if unsafe { (egl.api.get_current_context)() } == self.context {
-            self.release_current();
-        }
-        // SAFETY: the context was made on this display by `new`, is owned by this value alone and
-        // is destroyed once. A failure could not be reported from drop, and leaves nothing to undo.
-        unsafe { (egl.api.destroy_context)(egl.display, self.context) };
-        // With no context left current on this thread, its EGL state is freed now, while the
-        // thread lives. Otherwise glvnd frees it as the thread ends, and if that is while the
-        // process exits, libEGL's own destructor frees it too: a double free, seen as SIGSEGV
-        // or SIGABRT after the work was done (about one `mj_ilc render` in 70 on a worker
-        // thread). A later context on the thread starts afresh.
-        // SAFETY: eglGetCurrentContext and eglReleaseThread have no preconditions; with no
-        // context current, eglReleaseThread unbinds nothing another value relies on.
-        unsafe {
-            if (egl.api.get_current_context)().is_null() {
-                (egl.api.release_thread)();
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::*;
-
-    #[test]
-    fn gl_versions_parse_from_the_driver_string() {
-        assert_eq!(
-            parse_gl_version("4.5 (Compatibility Profile) Mesa 22.3.6"),
-            (4, 5)
-        );
-        assert_eq!(parse_gl_version("1.4 Mesa"), (1, 4));
-        assert_eq!(parse_gl_version("3.3.0 NVIDIA 535.54"), (3, 3));
-        assert_eq!(parse_gl_version(""), (0, 0));
-        assert_eq!(parse_gl_version("OpenGL ES 3.2"), (0, 0));
-    }
+    use super::has_extension;
 
     #[test]
     fn extension_lists_match_whole_names() {
         let list = "EGL_EXT_platform_base EGL_MESA_platform_surfaceless";
         assert!(has_extension(list, "EGL_EXT_platform_base"));
         assert!(!has_extension(list, "EGL_EXT_platform"));
-    }
-
-    #[test]
-    fn egl_errors_are_named() {
-        assert_eq!(egl_error_name(0x3009), "EGL_BAD_MATCH (0x3009)");
-        assert_eq!(egl_error_name(0x1234), "unknown EGL error (0x1234)");
     }
 }

@@ -1,0 +1,247 @@
+//! The scenario as a file spells it: the serde types, with the paper's values as defaults, so
+//! that `{}` is the paper's scenario. Unknown keys are refused.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use super::learning::Learning;
+use super::per_joint::PerJoint;
+use crate::disturbance::Sine;
+use crate::dynamics::TwoLinkArm;
+use crate::trajectory::Trajectory;
+
+/// The gains of section 4: kv = 150 1/s, kp = 18000 1/s² (= σ kv), σ = 120 1/s,
+/// η = 3 N·m·s/rad, the same on every joint.
+pub const PAPER_GAINS: [f64; 4] = [150.0, 18000.0, 120.0, 3.0];
+
+/// The plant to simulate.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlantSpec {
+    /// MJCF file of the plant; `null` means the built-in arm of section 4 (`models/two_link.xml`).
+    pub model: Option<PathBuf>,
+}
+
+/// The controller's nominal model (it may differ from the plant): the file's `nominal` object.
+/// Which model it makes is [`super::Nominal::resolve`]'s one rule.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NominalSpec {
+    /// A nominal MJCF file, or a JSON chain description (`.json`), read into the rigid-body model.
+    /// `null`: for a two-joint plant the paper's closed-form model with the values below; for
+    /// any other n the plant's own model (the exact-model case).
+    pub model: Option<PathBuf>,
+    /// Mass of link 1, kg (closed-form model only).
+    pub m1: f64,
+    /// Mass of link 2, kg (closed-form model only).
+    pub m2: f64,
+    /// Length of link 1, m (closed-form model only).
+    pub l1: f64,
+    /// Length of link 2, m (closed-form model only).
+    pub l2: f64,
+    /// Gravity, m/s² (closed-form model only).
+    pub g: f64,
+}
+
+impl Default for NominalSpec {
+    fn default() -> Self {
+        let p = TwoLinkArm::PAPER;
+        NominalSpec {
+            model: None,
+            m1: p.m1,
+            m2: p.m2,
+            l1: p.l1,
+            l2: p.l2,
+            g: p.g,
+        }
+    }
+}
+
+impl NominalSpec {
+    /// The closed-form point-mass arm these values describe.
+    pub fn params(&self) -> TwoLinkArm {
+        TwoLinkArm::point_masses(self.m1, self.m2, self.l1, self.l2, self.g)
+    }
+}
+
+/// The gains of laws (16) and (17); each a number (the same on every joint) or n numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GainsSpec {
+    /// Kv, 1/s.
+    pub kv: PerJoint,
+    /// Kp, 1/s² (the paper sets kp = σ kv).
+    pub kp: PerJoint,
+    /// σ of z = ė + σe, 1/s.
+    pub sigma: PerJoint,
+    /// η of law (17), N·m·s/rad.
+    pub eta: PerJoint,
+}
+
+impl Default for GainsSpec {
+    fn default() -> Self {
+        let [kv, kp, sigma, eta] = PAPER_GAINS;
+        GainsSpec {
+            kv: PerJoint::One(kv),
+            kp: PerJoint::One(kp),
+            sigma: PerJoint::One(sigma),
+            eta: PerJoint::One(eta),
+        }
+    }
+}
+
+impl GainsSpec {
+    /// Each gain with its key path.
+    pub(crate) fn each(&self) -> [(&'static str, &PerJoint); 4] {
+        [
+            ("gains.kv", &self.kv),
+            ("gains.kp", &self.kp),
+            ("gains.sigma", &self.sigma),
+            ("gains.eta", &self.eta),
+        ]
+    }
+}
+
+/// The desired trajectory: q_d,j(t) = start_j + travel_j (s − sin(2πs)/(2π)), s = t/T.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrajectorySpec {
+    /// Horizon T, s.
+    pub duration: f64,
+    /// q_d(0) per joint, rad; `null`: the paper's (−π/2, 0), for n = 2 only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub start: Option<Vec<f64>>,
+    /// q_d(T) − q_d(0) per joint, rad; `null`: the paper's (π/2, π/2), for n = 2 only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub travel: Option<Vec<f64>>,
+}
+
+impl Default for TrajectorySpec {
+    fn default() -> Self {
+        TrajectorySpec {
+            duration: Trajectory::PAPER_DURATION,
+            start: None,
+            travel: None,
+        }
+    }
+}
+
+/// The external disturbance d(t).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DisturbanceSpec {
+    /// Factor on d(t); 0 turns it off.
+    pub scale: f64,
+    /// Terms per joint, `[[joint 1 terms], [joint 2 terms], ...]` (n lists); `null` means the
+    /// paper's 100 sin(πt) + 50 sin(2πt) N·m on every joint.
+    pub sines: Option<Vec<Vec<Sine>>>,
+}
+
+impl Default for DisturbanceSpec {
+    fn default() -> Self {
+        DisturbanceSpec {
+            scale: 1.0,
+            sines: None,
+        }
+    }
+}
+
+/// The motors' torque limits (assumption A4 made real).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LimitsSpec {
+    /// The limits ±tau_max the controller saturates its torque at: a number or n numbers, N·m
+    /// (N on a slide joint); `null` = the nominal model's motor limits (none if it has none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tau_max: Option<PerJoint>,
+    /// `true`: the models' limits hold: the plant's MuJoCo motors clamp at their `ctrlrange` /
+    /// `forcerange`, and the controller takes the nominal model's unless `tau_max` is given.
+    /// `false`: both are ignored (the plant's motors unclamped; the paper's unlimited arm), and
+    /// only `tau_max`, if given, limits the controller.
+    pub from_models: bool,
+}
+
+impl Default for LimitsSpec {
+    fn default() -> Self {
+        LimitsSpec {
+            tau_max: None,
+            from_models: true,
+        }
+    }
+}
+
+/// Gaussian measurement noise on what the controller reads (the plant is not affected).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// Standard deviation of the noise on each measured joint angle, rad.
+    #[serde(default)]
+    pub q_std: f64,
+    /// Standard deviation of the noise on each measured joint velocity, rad/s.
+    #[serde(default)]
+    pub qd_std: f64,
+    /// Seed of the random sequence (required: a noisy run must be reproducible).
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// Everything a run needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// The plant.
+    pub plant: PlantSpec,
+    /// The controller's model.
+    pub nominal: NominalSpec,
+    /// Gains of laws (16) and (17).
+    pub gains: GainsSpec,
+    /// The desired trajectory.
+    pub trajectory: TrajectorySpec,
+    /// The disturbance.
+    pub disturbance: DisturbanceSpec,
+    /// q(0) − q_d(0) at the start of every iteration, rad, n entries (zero satisfies assumption
+    /// A3); `null` = zero.
+    pub initial_offset: Option<Vec<f64>>,
+    /// Number of iterations k = 1..=iterations.
+    pub iterations: usize,
+    /// Control period and plant step, s.
+    pub dt: f64,
+    /// The learning law and its options.
+    pub learning: Learning,
+    /// The torque limits.
+    pub limits: LimitsSpec,
+    /// Measurement noise; `None` = exact measurements.
+    pub noise: Option<NoiseSpec>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            plant: PlantSpec::default(),
+            nominal: NominalSpec::default(),
+            gains: GainsSpec::default(),
+            trajectory: TrajectorySpec::default(),
+            disturbance: DisturbanceSpec::default(),
+            initial_offset: None,
+            iterations: 20,
+            dt: 0.001,
+            learning: Learning::default(),
+            limits: LimitsSpec::default(),
+            noise: None,
+        }
+    }
+}
+
+/// Largest accepted iteration count: far beyond any study (the η limit is searched over 1000),
+/// and its per-iteration figures (about 0.5 kB each) stay within 0.5 GB.
+pub const MAX_ITERATIONS: usize = 1_000_000;
+/// Largest accepted number of samples per iteration (one hour at 1 ms).
+pub const MAX_SAMPLES: usize = 3_600_000;
+
+impl Scenario {
+    /// The number of steps N = T/dt of one iteration (samples are i = 0..=N).
+    pub fn steps(&self) -> usize {
+        (self.trajectory.duration / self.dt).round() as usize
+    }
+}
