@@ -321,3 +321,51 @@ fn closed_stdout_ends_the_run_quietly() {
         "{err}"
     );
 }
+
+/// `bench --process` times whole processes (it asserts nothing about speed): three lines, the
+/// main job's and the bare stepping's times and their ratio, and nothing left in the folder it
+/// ran in (the timed runs write into a temporary one).
+#[test]
+fn bench_process_times_whole_processes() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &["bench", "--process", "--repeat", "1", "--iterations", "1"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let times: Vec<f64> = text
+        .lines()
+        .filter(|l| l.contains("mj_ilc --no-plots") || l.contains("bare stepping only"))
+        .map(|l| {
+            let s = l.split(')').nth(1).unwrap().trim();
+            s.split_whitespace().next().unwrap().parse().unwrap()
+        })
+        .collect();
+    assert_eq!(times.len(), 2, "{text}");
+    assert!(times.iter().all(|t| *t > 0.0), "{text}");
+    assert!(text.contains("the main job over bare stepping"), "{text}");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+/// A scenario that cannot run stops the benchmark with a message naming the input, not a figure.
+#[test]
+fn bench_process_reports_a_failing_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &[
+            "bench",
+            "--process",
+            "--repeat",
+            "1",
+            "--iterations",
+            "1",
+            "--eta",
+            "nan",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("eta"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+}

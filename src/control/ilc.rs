@@ -88,8 +88,10 @@ pub struct DobIlc {
     feedback: FeedbackLaw,
     feedforward: Feedforward,
     learner: Learner,
-    trajectory: Trajectory,
     dt: f64,
+    /// q_d(t_i) and q̇_d(t_i), one column per sample (q̈_d is in the learner's record): the same
+    /// every iteration, so evaluated once.
+    desired: [DMatrix<f64>; 2],
     reference: Reference,
     q: DVector<f64>,
     qd: DVector<f64>,
@@ -118,10 +120,16 @@ impl DobIlc {
         let n = model.dof();
         let steps = check(n, &feedback, &options, &trajectory, dt, limits.as_ref())?;
         let samples = steps + 1;
-        let mut qdd = DMatrix::zeros(n, samples);
+        let (mut q, mut qd, mut qdd) = (
+            DMatrix::zeros(n, samples),
+            DMatrix::zeros(n, samples),
+            DMatrix::zeros(n, samples),
+        );
         let mut r = Reference::zeros(n);
         for i in 0..samples {
             trajectory.at_into(i as f64 * dt, &mut r);
+            q.set_column(i, &r.q);
+            qd.set_column(i, &r.qd);
             qdd.set_column(i, &r.qdd);
         }
         let learner_limits = limits.as_ref().map(|(torque, anti_windup)| Limits {
@@ -134,8 +142,8 @@ impl DobIlc {
             model,
             feedback,
             feedforward,
-            trajectory,
             dt,
+            desired: [q, qd],
             reference: r,
             q: DVector::zeros(n),
             qd: DVector::zeros(n),
@@ -241,8 +249,11 @@ impl Controller for DobIlc {
     }
 
     fn command(&mut self, i: usize, q: &[f64], qd: &[f64]) -> &Command {
-        self.trajectory
-            .at_into(i as f64 * self.dt, &mut self.reference);
+        self.reference.q.copy_from(&self.desired[0].column(i));
+        self.reference.qd.copy_from(&self.desired[1].column(i));
+        self.reference
+            .qdd
+            .copy_from(&self.learner.record_mut().qdd_desired.column(i));
         self.q.copy_from_slice(q);
         self.qd.copy_from_slice(qd);
         let c = &mut self.command;

@@ -157,11 +157,14 @@ impl RunFiles {
             });
         };
         let mut trace_names = vec!["trace_k1.csv".to_string(), "trace_kN.csv".to_string()];
-        for (name, trace) in trace_names.iter().zip([&first, &self.last]) {
-            let path = self.dir.join(name);
-            write_trace_csv(&path, trace)?;
-            written.push(path);
-        }
+        let paths = trace_names.iter().map(|name| self.dir.join(name));
+        let (k1, kn) = rayon::join(
+            || write_trace_csv(&self.dir.join(&trace_names[0]), &first),
+            || write_trace_csv(&self.dir.join(&trace_names[1]), &self.last),
+        );
+        k1?;
+        kn?;
+        written.extend(paths);
         written.extend(self.extra_traces.iter().map(|n| self.dir.join(n)));
         trace_names.append(&mut self.extra_traces);
 

@@ -43,28 +43,40 @@ pub fn write_trace_csv(path: &Path, trace: &Trace) -> Result<(), OutputError> {
     super::write_via_temp(path, |tmp| write_rows(tmp, trace))
 }
 
+/// The rows as the `csv` crate writes them (comma-separated, `\n`-terminated, no field needing
+/// quotes: the header's names hold no comma or quote, and numbers none), each number in `ryu`'s
+/// shortest round-trip form (`NaN`, `inf` and `-inf` for the non-finite), written straight
+/// into one buffer: the traces are most of what a run writes.
 fn write_rows(path: &Path, tr: &Trace) -> std::io::Result<()> {
-    let mut w = csv::Writer::from_path(path)?;
+    use std::io::Write as _;
     let n = tr.joints();
-    w.write_record(columns(n))?;
-    let mut row = vec![0.0f64; 1 + QUANTITIES.len() * n];
+    let series = [
+        &tr.q_desired,
+        &tr.q,
+        &tr.e,
+        &tr.ed,
+        &tr.tau,
+        &tr.dhat,
+        &tr.d,
+    ];
+    // About 20 bytes a number.
+    let mut text = Vec::with_capacity((tr.len() + 1) * (1 + QUANTITIES.len() * n) * 20);
+    text.extend_from_slice(columns(n).join(",").as_bytes());
+    text.push(b'\n');
+    let mut number = ryu::Buffer::new();
     for i in 0..tr.len() {
-        row[0] = tr.t[i];
-        let series = [
-            &tr.q_desired,
-            &tr.q,
-            &tr.e,
-            &tr.ed,
-            &tr.tau,
-            &tr.dhat,
-            &tr.d,
-        ];
-        for (c, s) in series.iter().enumerate() {
-            row[1 + c * n..1 + (c + 1) * n].copy_from_slice(s.get(i));
+        text.extend_from_slice(number.format(tr.t[i]).as_bytes());
+        for s in series {
+            for v in s.get(i) {
+                text.push(b',');
+                text.extend_from_slice(number.format(*v).as_bytes());
+            }
         }
-        w.serialize(&row)?;
+        text.push(b'\n');
     }
-    w.flush()
+    let mut file = std::fs::File::create(path)?;
+    file.write_all(&text)?;
+    file.flush()
 }
 
 /// Why a file cannot be read as a trace. Every variant names the file.

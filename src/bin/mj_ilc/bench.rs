@@ -25,8 +25,19 @@ pub struct BenchArgs {
 
     /// Measure a sweep instead: the whole of `sweep run` on 1 and 2 threads (cases per second)
     /// and the per-case overhead beyond the runs themselves; writes nothing but temporary folders
-    #[arg(long, value_name = "SWEEP")]
+    #[arg(long, value_name = "SWEEP", conflicts_with = "process")]
     sweep: Option<PathBuf>,
+
+    /// Measure whole processes instead: `mj_ilc --no-plots` (the main job, start to exit,
+    /// writing into a temporary folder) against a process that only loads the plant and steps
+    /// it as often, with nothing else (`bench --bare-steps`)
+    #[arg(long)]
+    process: bool,
+
+    /// Load the scenario's plant and step it bare for the scenario's iterations × steps, then
+    /// exit, printing nothing: the other process `--process` times
+    #[arg(long, hide = true)]
+    bare_steps: bool,
 
     #[command(flatten)]
     scenario: ScenarioArgs,
@@ -44,6 +55,15 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
         return crate::bench_sweep::bench_sweep(sweep, args.repeat);
     }
     let scenario = build_scenario(&args.scenario, None)?;
+    if args.bare_steps {
+        let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
+        let mut bare = arm.bare_loop().map_err(Failure::input)?;
+        bare.run(scenario.iterations, scenario.steps());
+        return Ok(());
+    }
+    if args.process {
+        return crate::bench_process::bench_process(&args.scenario, args.repeat);
+    }
     let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
     let set = result_set(&args.out)?;
     let speeds = bench::loop_speeds(&scenario, &arm, args.repeat).map_err(|e| match e {

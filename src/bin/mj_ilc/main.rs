@@ -13,6 +13,7 @@ use clap::{Parser, Subcommand};
 #[macro_use]
 mod console;
 mod bench;
+mod bench_process;
 mod bench_sweep;
 mod chain;
 mod conditions;
