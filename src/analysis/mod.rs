@@ -3,7 +3,7 @@
 //! learned against the plant's own inverse dynamics ([`MissingTorque`]).
 
 pub mod conditions;
-mod dhat;
 pub mod lifted;
+mod missing_torque;
 
-pub use dhat::MissingTorque;
+pub use missing_torque::MissingTorque;

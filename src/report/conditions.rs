@@ -36,7 +36,9 @@ impl Constants {
 
 /// The report as a table with a plain summary: for the closed-form route the paper's column
 /// beside the computed one; for the numerical route the computed constants along q_d(t) beside
-/// those over the box (the verdict), with the regions stated.
+/// those over the box (the verdict), with the regions stated. The binary's text: the report's
+/// figures are [`ConditionsReport`]'s fields.
+#[doc(hidden)]
 pub fn render_text(report: &ConditionsReport) -> String {
     let mut out = gains_line(&report.gains);
     match (&report.paper, &report.numerical) {

@@ -10,6 +10,9 @@ pub mod result_set;
 mod run_files;
 mod summary;
 mod table;
+/// The text tables the binary prints for its studies; their layout is the command line's, not a
+/// library interface, and may change with it.
+#[doc(hidden)]
 pub mod tables;
 pub mod trace_csv;
 pub mod video;
