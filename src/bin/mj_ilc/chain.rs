@@ -1,6 +1,6 @@
 //! `mj_ilc chain`: the plain chain description of an MJCF arm, as JSON, for `nominal.model`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
@@ -20,7 +20,24 @@ pub struct ChainArgs {
     out: Option<PathBuf>,
 }
 
+/// Whether `a` and `b` name one file (the same device and inode, through any links).
+fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt as _;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
 pub fn chain(args: &ChainArgs) -> Result<(), Failure> {
+    if let Some(out) = &args.out {
+        if same_file(out, &args.model) {
+            return Err(Failure::input(format!(
+                "--out {}: the MJCF file itself; name another file for the JSON",
+                out.display()
+            )));
+        }
+    }
     let desc = read_chain_file(&args.model).map_err(|e| match e {
         mj_ilc::plant::ChainFileError::Mujoco(e) => Failure::input(e),
         other => Failure::input(format!("{}: {other}", args.model.display())),
