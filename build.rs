@@ -71,8 +71,22 @@ fn main() {
     if let Err(e) = bindings.write_to_file(&out) {
         fail(&format!("cannot write {}: {e}", out.display()));
     }
+    compile_guard(&include_dir);
     embed_plot_font(&out_dir);
     embed_git_commit();
+}
+
+/// Compiles `src/mujoco/guard.c`, the calls into MuJoCo whose fatal errors return to the caller
+/// (see that file), against the same header the bindings come from.
+fn compile_guard(include_dir: &std::path::Path) {
+    println!("cargo:rerun-if-changed=src/mujoco/guard.c");
+    cc::Build::new()
+        .file("src/mujoco/guard.c")
+        .include(include_dir)
+        .std("c11")
+        .warnings(true)
+        .extra_warnings(true)
+        .compile("mjilc_guard");
 }
 
 /// Sets `MJ_ILC_GIT_COMMIT` to the checkout's HEAD commit (empty outside a git checkout or

@@ -80,7 +80,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let t = Instant::now();
             for (k, q) in path.iter().enumerate() {
                 data.qpos_mut().copy_from_slice(q);
-                data.forward();
+                data.forward().expect("mj_forward");
                 renderer.render_into(&mut data, &camera, &mut frame)?;
                 if k == 0 || k == path.len() / 2 {
                     keep.push((k, frame.clone()));

@@ -264,8 +264,8 @@ fn the_first_frame_is_the_arm_rendered_directly_at_q_d0() {
         arm.qpos_mut().copy_from_slice(q0.as_slice());
         arm.qpos_mut()[0] += offset;
         ghost.qpos_mut().copy_from_slice(q0.as_slice());
-        arm.forward();
-        ghost.forward();
+        arm.forward().unwrap();
+        ghost.forward().unwrap();
         let caption = motion::caption("first iteration, k = 1", 0.0, false, true);
         let overlay = Overlay {
             ghost: Some(&mut ghost),

@@ -27,7 +27,7 @@ fn missing_torque_on_the_nominal_plant_is_gravity_plus_disturbance() {
     let inverse = arm.inverse_dynamics().unwrap();
     let mut checker = MissingTorque::new(inverse, Box::new(scenario.nominal.params()));
     let mut got = JointSeries::default();
-    checker.along(&trace, scenario.dt, &mut got);
+    checker.along(&trace, scenario.dt, &mut got).unwrap();
     let p = scenario.nominal.params();
     let (mut num, mut den) = (0.0, 0.0);
     for (i, g) in got.iter().enumerate() {

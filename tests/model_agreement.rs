@@ -53,7 +53,7 @@ fn set_state(data: &mut Data, s: &State) {
     data.reset();
     data.qpos_mut().copy_from_slice(s.q.as_slice());
     data.qvel_mut().copy_from_slice(s.qd.as_slice());
-    data.forward();
+    data.forward().unwrap();
 }
 
 fn mujoco_mass_matrix(data: &Data) -> Matrix2<f64> {
@@ -166,7 +166,9 @@ fn qacc_follows_equation_1() {
         let tau = Vector2::new(rng.gen_range(-200.0..200.0), rng.gen_range(-200.0..200.0));
         let d = Vector2::new(rng.gen_range(-150.0..150.0), rng.gen_range(-150.0..150.0));
         plant.reset(s.q.as_slice(), s.qd.as_slice()).unwrap();
-        let got = plant.forward_acceleration(tau.as_slice(), d.as_slice());
+        let got = plant
+            .forward_acceleration(tau.as_slice(), d.as_slice())
+            .unwrap();
         let want = p.forward_dynamics(&s.q, &s.qd, &tau, &d).unwrap();
         assert_close_rel("qacc", got, want.as_slice(), REL);
     }

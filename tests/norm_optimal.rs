@@ -237,13 +237,13 @@ fn acceleration_from_rest(plant: Option<&str>, extra: f64) -> Vec<f64> {
     let mut data = Data::try_new(model.model().clone()).unwrap();
     data.qpos_mut().copy_from_slice(&[-1.5, 0.0]);
     data.qacc_mut().fill(0.0);
-    data.inverse();
+    data.inverse().unwrap();
     let hold = data.qfrc_inverse().to_vec();
     data.reset();
     data.qpos_mut().copy_from_slice(&[-1.5, 0.0]);
     data.qfrc_applied_mut()
         .copy_from_slice(&[hold[0] + extra, hold[1]]);
-    data.step();
+    data.step().unwrap();
     data.qacc().to_vec()
 }
 

@@ -67,7 +67,7 @@ fn two_link_scene(test: &str) -> Option<(Renderer, Camera, Data)> {
 /// `data` at configuration `q`, positions computed.
 fn at(data: &mut Data, q: &[f64]) {
     data.qpos_mut().copy_from_slice(q);
-    data.forward();
+    data.forward().unwrap();
 }
 
 /// The pixel (column, row from the top) where the world point `p` appears, by MuJoCo's free
@@ -274,7 +274,7 @@ fn renderers_on_one_thread_keep_to_their_own_context() {
 
     let mut b = Renderer::new(Arc::clone(&ur5e), 320, 240).unwrap();
     let mut data_b = Data::try_new(Arc::clone(&ur5e)).unwrap();
-    data_b.forward();
+    data_b.forward().unwrap();
     let camera_b = Camera::model_default(&ur5e);
     let small = b.render(&mut data_b, &camera_b).unwrap();
     assert_eq!((small.width(), small.height()), (320, 240));
@@ -487,6 +487,6 @@ fn without_a_gl_driver_the_child_reports_egl_unavailable() {
     assert_eq!(Renderer::new(Arc::clone(&m), WIDTH, HEIGHT).unwrap_err(), e);
     // Simulation does not need EGL.
     let mut data = Data::try_new(m).unwrap();
-    data.step();
+    data.step().unwrap();
     eprintln!("{text}");
 }

@@ -170,7 +170,7 @@ fn check_arm(name: &str, model: &Arc<Model>, check_inverse: bool, seed: u64) -> 
         data.reset();
         data.qpos_mut().copy_from_slice(q.as_slice());
         data.qvel_mut().copy_from_slice(qd.as_slice());
-        data.forward();
+        data.forward().unwrap();
 
         data.full_mass_matrix(&mut mj_m);
         rb.mass_matrix(&q, &mut m);
@@ -190,7 +190,7 @@ fn check_arm(name: &str, model: &Arc<Model>, check_inverse: bool, seed: u64) -> 
 
         if check_inverse {
             data.qacc_mut().copy_from_slice(qdd.as_slice());
-            data.inverse();
+            data.inverse().unwrap();
             rb.inverse_dynamics(&q, &qd, &qdd, &mut out);
             let e = rel_err(out.as_slice(), data.qfrc_inverse());
             assert!(
@@ -201,7 +201,7 @@ fn check_arm(name: &str, model: &Arc<Model>, check_inverse: bool, seed: u64) -> 
         }
 
         data.qvel_mut().copy_from_slice(zero.as_slice());
-        data.forward();
+        data.forward().unwrap();
         rb.gravity(&q, &mut out);
         let e = rel_err(out.as_slice(), data.qfrc_bias());
         assert!(e <= REL, "{name}: G at q = {q}: relative error {e:e}");
@@ -273,7 +273,7 @@ fn mass_matrix_check_sees_small_terms() {
     let mut data = Data::try_new(Arc::clone(&model)).unwrap();
     let q = DVector::from_vec(vec![0.3, -0.7, 0.1, 1.1, -0.4, 2.0]);
     data.qpos_mut().copy_from_slice(q.as_slice());
-    data.forward();
+    data.forward().unwrap();
     let mut mj_m = vec![0.0; 36];
     data.full_mass_matrix(&mut mj_m);
     let desc = chain_description(&model).unwrap();

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::dynamics::NominalModel;
 use crate::experiment::{JointSeries, Trace};
-use crate::plant::InverseDynamics;
+use crate::plant::{InverseDynamics, StepError};
 
 /// Evaluates d* on recorded traces, with the plant's inverse dynamics. Buffers are sized once.
 pub struct MissingTorque {
@@ -48,7 +48,15 @@ impl MissingTorque {
     /// d* at every sample of `trace` (step `dt`, s), N·m, into `out` (cleared first). q̈ is the
     /// central difference of the recorded q̇ (one-sided at the ends); it is second-order accurate
     /// where the held torque is smooth across samples.
-    pub fn along(&mut self, trace: &Trace, dt: f64, out: &mut JointSeries) {
+    ///
+    /// # Errors
+    /// The plant's inverse dynamics stopped with an error of the simulator's.
+    pub fn along(
+        &mut self,
+        trace: &Trace,
+        dt: f64,
+        out: &mut JointSeries,
+    ) -> Result<(), StepError> {
         out.reset(trace.joints());
         let n = trace.len();
         let needed = &mut self.needed;
@@ -69,7 +77,7 @@ impl MissingTorque {
                 self.qd.as_slice(),
                 self.qdd.as_slice(),
                 &mut self.plant_force,
-            );
+            )?;
             for (j, need) in needed.iter_mut().enumerate() {
                 *need = self.plant_force[j] + trace.d.get(i)[j];
             }
@@ -86,6 +94,7 @@ impl MissingTorque {
             }
             out.push(needed.as_slice());
         }
+        Ok(())
     }
 
     /// ‖d̂ − d*‖ / ‖d*‖ over the samples of `trace` (2-norms over all samples and joints), where
@@ -95,8 +104,8 @@ impl MissingTorque {
         trace: &Trace,
         dt: f64,
         scratch: &mut JointSeries,
-    ) -> f64 {
-        self.along(trace, dt, scratch);
+    ) -> Result<f64, StepError> {
+        self.along(trace, dt, scratch)?;
         let (mut num, mut den) = (0.0, 0.0);
         for (dhat, want) in trace.dhat.iter().zip(scratch.iter()) {
             let (mut a, mut b) = (0.0, 0.0);
@@ -107,7 +116,7 @@ impl MissingTorque {
             num += a;
             den += b;
         }
-        (num / den).sqrt()
+        Ok((num / den).sqrt())
     }
 }
 

@@ -3,6 +3,7 @@
 use std::ptr::NonNull;
 use std::sync::Arc;
 
+use super::hooks::{self, Call};
 use super::{ffi, Model, MujocoError};
 
 /// Simulation state of one [`Model`]. Holds its model through an [`Arc`], so a `Data` can be
@@ -12,6 +13,8 @@ use super::{ffi, Model, MujocoError};
 pub struct Data {
     ptr: NonNull<ffi::mjData>,
     model: Arc<Model>,
+    /// MuJoCo stopped a call in this state with an error; only [`Data::reset`] makes it usable.
+    spoiled: bool,
 }
 
 // SAFETY: `Data` exclusively owns its `mjData`, and its model is `Send + Sync` behind the `Arc`, so
@@ -118,13 +121,29 @@ impl Data {
     /// Allocates the state for `model`, at its reference configuration.
     ///
     /// # Errors
-    /// MuJoCo returned no state (out of memory). MuJoCo 2.2 itself answers most allocation
-    /// failures with `mju_error`, whose hook ends the process ([`super::install_handlers`]).
+    /// MuJoCo returned no state, or stopped with an error (out of memory, a stack too small for
+    /// the model's first computation).
     pub fn try_new(model: Arc<Model>) -> Result<Self, MujocoError> {
         // SAFETY: the model is valid (owned by the Arc for the life of the Data).
-        let raw = unsafe { ffi::mj_makeData(model.as_ptr()) };
+        let raw = unsafe { hooks::make_data(model.as_ptr()) }?;
         let ptr = NonNull::new(raw).ok_or(MujocoError::OutOfMemory { what: "mjData" })?;
-        Ok(Data { ptr, model })
+        Ok(Data {
+            ptr,
+            model,
+            spoiled: false,
+        })
+    }
+
+    /// Makes guarded `call` on this state; an error spoils it until [`Data::reset`].
+    fn guarded(&mut self, call: Call) -> Result<(), MujocoError> {
+        if self.spoiled {
+            return Err(MujocoError::Spoiled);
+        }
+        // SAFETY: model and data are valid and belong together (the data holds its model), and
+        // `&mut self` makes the access exclusive.
+        let result = unsafe { hooks::guarded(call, self.model.as_ptr(), self.ptr.as_ptr()) };
+        self.spoiled = result.is_err();
+        result
     }
 
     /// The model this state belongs to.
@@ -160,23 +179,27 @@ impl Data {
     }
 
     /// Advances the simulation by one timestep (`mj_step`).
-    pub fn step(&mut self) {
-        // SAFETY: model and data are valid and belong together (the data holds its model).
-        unsafe { ffi::mj_step(self.model.as_ptr(), self.ptr.as_ptr()) };
+    ///
+    /// # Errors
+    /// MuJoCo stopped with an error (its stack overflowing, say); the state is spoiled until
+    /// [`Data::reset`].
+    pub fn step(&mut self) -> Result<(), MujocoError> {
+        self.guarded(Call::Step)
     }
 
     /// Computes everything derived from the state without integrating (`mj_forward`).
-    pub fn forward(&mut self) {
-        // SAFETY: as in `step`.
-        unsafe { ffi::mj_forward(self.model.as_ptr(), self.ptr.as_ptr()) };
+    ///
+    /// # Errors
+    /// As [`Data::step`].
+    pub fn forward(&mut self) -> Result<(), MujocoError> {
+        self.guarded(Call::Forward)
     }
 
     #[cfg(feature = "render")]
     /// Positions and orientations from qpos alone (`mj_kinematics`): body, geom and site frames,
     /// without the dynamics `forward` also computes.
-    pub(super) fn kinematics(&mut self) {
-        // SAFETY: as in `step`.
-        unsafe { ffi::mj_kinematics(self.model.as_ptr(), self.ptr.as_ptr()) };
+    pub(super) fn kinematics(&mut self) -> Result<(), MujocoError> {
+        self.guarded(Call::Kinematics)
     }
 
     #[cfg(feature = "render")]
@@ -197,16 +220,19 @@ impl Data {
 
     /// Inverse dynamics (`mj_inverse`): from qpos, qvel and qacc, the force that produces qacc,
     /// in [`Data::qfrc_inverse`].
-    pub fn inverse(&mut self) {
-        // SAFETY: as in `step`.
-        unsafe { ffi::mj_inverse(self.model.as_ptr(), self.ptr.as_ptr()) };
+    ///
+    /// # Errors
+    /// As [`Data::step`].
+    pub fn inverse(&mut self) -> Result<(), MujocoError> {
+        self.guarded(Call::Inverse)
     }
 
     /// Resets the state to the model's reference configuration, zero velocity and controls, and
     /// clears the warning counters (`mj_resetData`).
     pub fn reset(&mut self) {
-        // SAFETY: as in `step`.
+        // SAFETY: model and data are valid and belong together; mj_resetData raises no error.
         unsafe { ffi::mj_resetData(self.model.as_ptr(), self.ptr.as_ptr()) };
+        self.spoiled = false;
     }
 
     /// The warning counters since the last reset.

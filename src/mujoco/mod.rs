@@ -69,6 +69,16 @@ pub enum MujocoError {
         /// What, e.g. `mjData`.
         what: &'static str,
     },
+    /// MuJoCo ended a call with an unrecoverable error (its stack overflowing, an allocation
+    /// failing); the state it was computing is spoiled until it is reset.
+    #[error("MuJoCo stopped: {message}{}", hooks::hint(message))]
+    Engine {
+        /// MuJoCo's message.
+        message: String,
+    },
+    /// A state that MuJoCo stopped in ([`MujocoError::Engine`]) was used again before a reset.
+    #[error("the MuJoCo state was used after MuJoCo stopped in it, without a reset")]
+    Spoiled,
 }
 
 /// The `len` values MuJoCo allocated at `ptr`, as a slice; empty when `len` is 0, where MuJoCo

@@ -252,8 +252,9 @@ impl Model {
     /// MuJoCo could not allocate the copy.
     fn copy(&self) -> Result<Model, MujocoError> {
         // SAFETY: `self.ptr` is a valid model; with a null destination mj_copyModel allocates a
-        // new model and deep-copies every array into it, returning null only if allocation fails.
-        let copy = unsafe { ffi::mj_copyModel(std::ptr::null_mut(), self.ptr.as_ptr()) };
+        // new model and deep-copies every array into it, returning null only if allocation fails
+        // (or raising an error, which comes back as one).
+        let copy = unsafe { super::hooks::copy_model(self.ptr.as_ptr()) }?;
         let ptr = NonNull::new(copy).ok_or(MujocoError::OutOfMemory {
             what: "a copy of the model",
         })?;

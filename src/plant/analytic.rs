@@ -214,7 +214,13 @@ struct ModelInverse {
 }
 
 impl InverseDynamics for ModelInverse {
-    fn force(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+    fn force(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), StepError> {
         self.q.copy_from_slice(q);
         self.qd.copy_from_slice(qd);
         self.qdd.copy_from_slice(qdd);
@@ -230,5 +236,6 @@ impl InverseDynamics for ModelInverse {
         for (j, o) in out.iter_mut().enumerate() {
             *o = self.inertial[j] + self.gravity[j];
         }
+        Ok(())
     }
 }

@@ -12,6 +12,15 @@ pub enum StepError {
     /// The state became non-finite.
     #[error("the state became non-finite")]
     NonFinite,
+    /// The simulator stopped with an error of its own (MuJoCo's stack overflowing, say); its
+    /// state is lost, so the run cannot go on.
+    #[error("{simulator} stopped: {message}")]
+    Simulator {
+        /// The simulator, e.g. `MuJoCo`.
+        simulator: String,
+        /// Its message, with a hint where one helps.
+        message: String,
+    },
     /// The simulator flagged an instability (MuJoCo then resets its state, so the run cannot go
     /// on).
     #[error("{simulator} raised {warning} (the simulation became unstable)")]
@@ -93,7 +102,16 @@ impl Default for PlantOptions {
 pub trait InverseDynamics: Send {
     /// The force, N·m (N on a slide joint), that gives `qdd` at (`q`, `qd`) with no
     /// disturbance: M q̈ + C q̇ + G plus the plant's passive and friction forces, into `out`.
-    fn force(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]);
+    ///
+    /// # Errors
+    /// The simulator stopped with an error of its own.
+    fn force(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), StepError>;
 }
 
 /// The simulator stepping alone, for benchmarks: what one step costs with no controller.

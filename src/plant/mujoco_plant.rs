@@ -41,11 +41,14 @@ impl MujocoPlant {
 
     /// MuJoCo's q̈ at the current state for torque `tau` and disturbance `d` (N·m), by `mj_forward`
     /// without stepping, rad/s².
-    pub fn forward_acceleration(&mut self, tau: &[f64], d: &[f64]) -> &[f64] {
+    ///
+    /// # Errors
+    /// MuJoCo stopped with an error; the plant must be reset before it is used again.
+    pub fn forward_acceleration(&mut self, tau: &[f64], d: &[f64]) -> Result<&[f64], StepError> {
         self.data.ctrl_mut().copy_from_slice(tau);
         self.set_disturbance(d);
-        self.data.forward();
-        self.data.qacc()
+        self.data.forward().map_err(stopped)?;
+        Ok(self.data.qacc())
     }
 
     fn set_disturbance(&mut self, d: &[f64]) {
@@ -79,7 +82,7 @@ impl Plant for MujocoPlant {
     fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError> {
         self.data.ctrl_mut().copy_from_slice(tau);
         self.set_disturbance(d);
-        self.data.step();
+        self.data.step().map_err(stopped)?;
         if let Some(w) = self.data.warnings().first_instability() {
             return Err(StepError::Unstable {
                 simulator: "MuJoCo".into(),
@@ -122,12 +125,23 @@ impl MujocoInverse {
 }
 
 impl InverseDynamics for MujocoInverse {
-    fn force(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+    fn force(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), StepError> {
         self.data.qpos_mut().copy_from_slice(q);
         self.data.qvel_mut().copy_from_slice(qd);
         self.data.qacc_mut().copy_from_slice(qdd);
-        self.data.inverse();
+        if let Err(e) = self.data.inverse() {
+            // Usable again for the next call, which sets all that mj_inverse reads.
+            self.data.reset();
+            return Err(stopped(e));
+        }
         out.copy_from_slice(self.data.qfrc_inverse());
+        Ok(())
     }
 }
 
@@ -153,9 +167,27 @@ impl BareLoop for MujocoBareLoop {
             self.data.ctrl_mut().fill(0.0);
             self.data.qfrc_applied_mut().fill(0.0);
             for _ in 0..steps {
-                self.data.step();
+                if self.data.step().is_err() {
+                    // The co-simulation on this model fails too, and says why.
+                    return;
+                }
             }
         }
         std::hint::black_box(self.data.qpos());
+    }
+}
+
+/// MuJoCo's error `e` in a step, as the plant layer says it.
+fn stopped(e: MujocoError) -> StepError {
+    let message = match e {
+        MujocoError::Engine { .. } => e
+            .to_string()
+            .trim_start_matches("MuJoCo stopped: ")
+            .to_string(),
+        other => other.to_string(),
+    };
+    StepError::Simulator {
+        simulator: "MuJoCo".into(),
+        message,
     }
 }

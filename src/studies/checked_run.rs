@@ -126,6 +126,15 @@ pub enum RunWarning {
         /// What happened, in one line.
         message: String,
     },
+    /// The plant's inverse dynamics stopped with an error at an iteration it was to check, so
+    /// d̂ was not checked there (`dhat_error` is `null` for it).
+    #[error("k = {k}: d̂ was not checked: {reason}")]
+    DhatCheckFailed {
+        /// The iteration.
+        k: usize,
+        /// Why, in one line.
+        reason: String,
+    },
     /// The plant offers no inverse dynamics, so d̂ was not checked.
     #[error("d̂ was not checked: {reason}")]
     NoDhatCheck {
@@ -282,6 +291,7 @@ pub fn run(
     let (n, iterations, dt) = (plant.dof(), setup.iterations, plant.dt());
     let mut scratch = JointSeries::with_capacity(n, setup.steps + 1);
     let mut dhat_error = Vec::with_capacity(iterations.min(100_000));
+    let mut check_failures = Vec::new();
     let outcome = experiment::run(
         plant.as_mut(),
         &mut controller,
@@ -289,13 +299,23 @@ pub fn run(
         &mut |stats, trace| {
             let checked = !stats.diverged && check.checks(stats.k, iterations);
             let error = match (&mut checker, checked) {
-                (Some(checker), true) => Some(checker.relative_error(trace, dt, &mut scratch)),
+                (Some(checker), true) => match checker.relative_error(trace, dt, &mut scratch) {
+                    Ok(e) => Some(e),
+                    Err(e) => {
+                        check_failures.push(RunWarning::DhatCheckFailed {
+                            k: stats.k,
+                            reason: e.to_string(),
+                        });
+                        None
+                    }
+                },
                 _ => None,
             };
             dhat_error.push(error);
             on_iteration(stats, trace);
         },
     )?;
+    warnings.extend(check_failures);
     let limits = controller.torque_limits();
     if let (Some(limits), Some(first)) = (limits, outcome.iterations.first()) {
         warnings.extend(demand_warnings(first, limits));

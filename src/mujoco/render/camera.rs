@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use crate::mujoco::{ffi, raw_slice, Data, Model};
+use crate::mujoco::{ffi, raw_slice, Data, Model, MujocoError};
 
 /// A free camera (`mjCAMERA_FREE`): it looks at `lookat` from `distance` away, from the direction
 /// given by `azimuth` and `elevation`, with the model's vertical field of view
@@ -83,6 +83,9 @@ pub enum CameraError {
     /// MuJoCo could not allocate the state to place the arm in.
     #[error("MuJoCo could not allocate a state to frame the motion (out of memory)")]
     OutOfMemory,
+    /// MuJoCo stopped while placing the arm.
+    #[error("framing the motion: {0}")]
+    Mujoco(String),
 }
 
 impl Camera {
@@ -419,7 +422,10 @@ where
     let rbound = unsafe { raw_slice(model.raw().geom_rbound, ngeom) };
 
     let nq = model.nq();
-    let mut data = Data::try_new(Arc::clone(model)).map_err(|_| CameraError::OutOfMemory)?;
+    let mut data = Data::try_new(Arc::clone(model)).map_err(|e| match e {
+        MujocoError::OutOfMemory { .. } => CameraError::OutOfMemory,
+        other => CameraError::Mujoco(other.to_string()),
+    })?;
     let mut spheres = Vec::new();
     for (index, q) in configurations.into_iter().enumerate() {
         let q = q.as_ref();
@@ -438,7 +444,8 @@ where
             });
         }
         data.qpos_mut().copy_from_slice(q);
-        data.kinematics();
+        data.kinematics()
+            .map_err(|e| CameraError::Mujoco(e.to_string()))?;
         let xpos = data.geom_xpos();
         spheres.extend(
             drawn

@@ -68,10 +68,10 @@ impl Studio {
         cell: usize,
     ) -> Result<(), MotionError> {
         self.actual.qpos_mut()[..self.nq].copy_from_slice(replay.q.get(i));
-        self.actual.forward();
+        self.actual.forward()?;
         if let Some(ghost) = &mut self.ghost {
             ghost.qpos_mut()[..self.nq].copy_from_slice(replay.q_desired.get(i));
-            ghost.forward();
+            ghost.forward()?;
         }
         let overlay = Overlay {
             ghost: self.ghost.as_mut(),
