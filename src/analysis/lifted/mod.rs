@@ -28,6 +28,6 @@ pub use newton::{predict_norm_optimal, FirstIteration, NewtonPrediction};
 pub use norm::induced_norm;
 pub use predict::{
     loop_factory, nominal_loop, predict, AtEta, LeadPrediction, Options, Point, PredictError,
-    Prediction, RhoMethod, ARNOLDI_STEPS,
+    Prediction, RhoMethod, ARNOLDI_STEPS, MAX_LEADS, MAX_POINTS,
 };
 pub use spectral::{spectral_radius, RadiusEstimate};

@@ -22,7 +22,7 @@ use crate::dynamics::{
 };
 use crate::experiment::DIVERGING_FACTOR;
 use crate::plant::ArmInfo;
-use crate::scenario::{BuildError, InvalidValue, Law, Nominal, ValidScenario};
+use crate::scenario::{BuildError, InvalidValue, Law, Nominal, ValidScenario, MAX_ITERATIONS};
 
 /// Lanczos steps at most for one induced norm (each one forward and one adjoint sweep).
 const LANCZOS_STEPS: usize = 150;
@@ -68,10 +68,87 @@ pub struct Options {
     pub points: usize,
 }
 
+/// Most points of the ρ and norm curves: each point is a norm and a ρ of the whole map (seconds
+/// each on the paper's arm), so a thousand is already hours; the bound keeps a typo from asking
+/// for a curve that never ends.
+pub const MAX_POINTS: usize = 1000;
+
+/// Most leads analysed at once (each is a whole analysis).
+pub const MAX_LEADS: usize = 100;
+
+impl Options {
+    /// Checks the options against an iteration of `steps` steps before any work is done: the
+    /// horizon from 1 to [`MAX_ITERATIONS`] (a run's longest), 2 to [`MAX_POINTS`] points, 1 to
+    /// [`MAX_LEADS`] leads of at most `steps` samples, and a finite range 0 < low < high.
+    ///
+    /// # Errors
+    /// The first option out of range, named with what is expected.
+    pub fn check(&self, steps: usize) -> Result<(), PredictError> {
+        let bad = |option: &'static str, value: String, expected: String| {
+            Err(PredictError::Option {
+                option,
+                value,
+                expected,
+            })
+        };
+        if self.horizon == 0 || self.horizon > MAX_ITERATIONS {
+            return bad(
+                "horizon",
+                self.horizon.to_string(),
+                format!("a whole number of iterations from 1 to {MAX_ITERATIONS}"),
+            );
+        }
+        if !(2..=MAX_POINTS).contains(&self.points) {
+            return bad(
+                "points",
+                self.points.to_string(),
+                format!("a whole number from 2 to {MAX_POINTS}"),
+            );
+        }
+        if self.leads.is_empty() || self.leads.len() > MAX_LEADS {
+            return bad(
+                "leads",
+                format!("{} leads", self.leads.len()),
+                format!("1 to {MAX_LEADS} leads"),
+            );
+        }
+        if let Some(lead) = self.leads.iter().find(|&&l| l > steps) {
+            return bad(
+                "leads",
+                lead.to_string(),
+                format!("at most the {steps} steps of an iteration"),
+            );
+        }
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if !(ok(self.low) && ok(self.high) && self.low < self.high) {
+            return bad(
+                "low, high",
+                format!(
+                    "{}, {}",
+                    crate::format::number(self.low),
+                    crate::format::number(self.high)
+                ),
+                "finite numbers with 0 < low < high".into(),
+            );
+        }
+        Ok(())
+    }
+}
+
 /// Why a prediction cannot be made.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PredictError {
+    /// An option is out of range.
+    #[error("{option} {value}: expected {expected}")]
+    Option {
+        /// The option, as the command line names it without `--`.
+        option: &'static str,
+        /// Its value.
+        value: String,
+        /// What is allowed.
+        expected: String,
+    },
     /// A law or option the lifted map is not built for.
     #[error("{0}")]
     Unsupported(String),
@@ -461,6 +538,7 @@ pub fn predict(
     arm: &ArmInfo,
     options: &Options,
 ) -> Result<Prediction, PredictError> {
+    options.check(scenario.steps())?;
     let started = std::time::Instant::now();
     let linear = linear_model(scenario, arm)?;
     let linearise_seconds = started.elapsed().as_secs_f64();

@@ -83,12 +83,6 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         with_flags(&args.scenario, args.model.as_deref())?,
     )?;
     let arm = load_arm(scenario.plant.model.as_deref(), scenario.dt).map_err(Failure::input)?;
-    if let Some(lead) = args.leads.iter().find(|&&l| l > scenario.steps()) {
-        return Err(Failure::input(format!(
-            "--leads {lead}: expected at most the {} steps of an iteration",
-            scenario.steps()
-        )));
-    }
     let options = Options {
         predict: mj_ilc::analysis::lifted::Options {
             leads: args.leads.clone(),
@@ -100,6 +94,11 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         },
         measure: !args.no_measure,
     };
+    // Checked before the output folder is touched.
+    options
+        .predict
+        .check(scenario.steps())
+        .map_err(|e| Failure::input(format!("--{e}")))?;
     let set = result_set(&args.out)?;
     let plant = scenario.plant.model.as_ref().map_or_else(
         || "the built-in two-link arm".to_string(),
