@@ -31,7 +31,10 @@ fn refused(args: &[&str], needles: &[&str]) {
 #[test]
 fn n2_a_huge_horizon_is_refused_before_anything_is_allocated() {
     refused(&["--horizon", "1000000000000"], &["--horizon", "1000000"]);
-    refused(&["--horizon", "18446744073709551615"], &["--horizon", "1000000"]);
+    refused(
+        &["--horizon", "18446744073709551615"],
+        &["--horizon", "1000000"],
+    );
 }
 
 #[test]
