@@ -19,7 +19,7 @@ const MAX_NOMINAL_BYTES: u64 = 16 << 20;
 #[non_exhaustive]
 pub enum NominalError {
     /// The nominal model file could not be read or does not describe a serial arm.
-    #[error("nominal.model: {path}: {source}")]
+    #[error("nominal.model: {}", named(path, source))]
     Unreadable {
         /// The file.
         path: PathBuf,
@@ -51,6 +51,16 @@ pub enum NominalError {
         /// How it differs from the plant.
         what: String,
     },
+}
+
+/// `source`'s message, led by `path` unless it names the file already.
+fn named(path: &std::path::Path, source: &BoxedError) -> String {
+    let (path, text) = (path.display().to_string(), source.to_string());
+    if text.starts_with(&path) {
+        text
+    } else {
+        format!("{path}: {text}")
+    }
 }
 
 /// Which model the controller holds.
