@@ -58,6 +58,25 @@ pub enum ConditionsError {
         /// The piece's n.
         got: usize,
     },
+    /// The numerical route would take far too long for this arm and trajectory; refused before
+    /// any work.
+    #[error(
+        "conditions: the numerical route for {joints} joints over {evaluations} configurations \
+         ({trajectory} samples of q_d(t) and {samples} of the box) is beyond what it can do in \
+         minutes: {advice}"
+    )]
+    TooLarge {
+        /// The model's n.
+        joints: usize,
+        /// Configurations it would evaluate.
+        evaluations: usize,
+        /// Of them, the trajectory's samples.
+        trajectory: usize,
+        /// Of them, the box's Latin-hypercube points.
+        samples: usize,
+        /// What the user can do.
+        advice: String,
+    },
     /// The nominal model gives a non-finite M, G or derivative.
     #[error(
         "conditions: the nominal model's M, G or their derivatives are not finite at q = {q:?}"

@@ -80,6 +80,45 @@ pub const MIN_SAMPLES: usize = 16;
 /// Largest accepted [`Options::samples`]; each costs ~4n evaluations of M and G, and more.
 pub const MAX_SAMPLES: usize = 1 << 20;
 
+/// Most joints the numerical route takes. Its cost per configuration grows as n⁴ and faster
+/// (the Lipschitz constant of M is an ascent over n derivative matrices, each step a symmetric
+/// eigendecomposition): about 0.2 ms for the six-joint UR5e, 20 ms for a 12-joint chain on this
+/// project's 2-core test machine, so a default assessment of a 12-joint arm (8 097 configurations)
+/// takes a minute or two, and of 90 joints would take days.
+pub const MAX_NUMERICAL_JOINTS: usize = 12;
+
+/// Most work the numerical route takes, in configurations × n⁴: the default assessment (the
+/// paper's 4 001 trajectory samples and 4 096 box points) of a [`MAX_NUMERICAL_JOINTS`]-joint arm.
+pub const MAX_NUMERICAL_WORK: f64 = 8097.0 * 20736.0;
+
+/// Refuses, before any work, an assessment the numerical route cannot finish in minutes.
+fn check_numerical_size(
+    n: usize,
+    trajectory: usize,
+    samples: usize,
+) -> Result<(), ConditionsError> {
+    let evaluations = trajectory + samples;
+    let work = evaluations as f64 * (n as f64).powi(4);
+    let advice = if n > MAX_NUMERICAL_JOINTS {
+        format!("it takes arms of up to {MAX_NUMERICAL_JOINTS} joints")
+    } else if work > MAX_NUMERICAL_WORK {
+        let room = (MAX_NUMERICAL_WORK / (n as f64).powi(4)) as usize;
+        format!(
+            "at most about {room} configurations for {n} joints: fewer --samples, or a scenario \
+             with fewer control samples (a shorter trajectory.duration or a longer dt)"
+        )
+    } else {
+        return Ok(());
+    };
+    Err(ConditionsError::TooLarge {
+        joints: n,
+        evaluations,
+        trajectory,
+        samples,
+        advice,
+    })
+}
+
 /// What the assessment needs beyond the scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
@@ -320,9 +359,10 @@ pub fn assess_model(
             got: kinds.len(),
         });
     }
+    let steps = scenario.steps().max(1);
+    check_numerical_size(n, steps + 1, options.samples)?;
     let gains = Gains::of(scenario, n)?;
     let trajectory = scenario.trajectory(n)?;
-    let steps = scenario.steps().max(1);
     let duration = trajectory.duration();
     let path: Vec<DVector<f64>> = (0..=steps)
         .map(|i| trajectory.at(duration * i as f64 / steps as f64).q)
