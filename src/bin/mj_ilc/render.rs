@@ -128,6 +128,15 @@ fn output_kind(args: &RenderArgs) -> Result<Output, Failure> {
             )))
         }
     };
+    // The encoder takes at most 8192 pixels across (`video::Video::create`): refused here, as
+    // the input it is, before a canvas of that size is drawn.
+    if matches!(output, Output::Video) && args.width as usize * args.traces.len() > 8192 {
+        return Err(Failure::input(format!(
+            "--width {} with {} traces side by side: expected a video at most 8192 pixels wide",
+            args.width,
+            args.traces.len()
+        )));
+    }
     if matches!(output, Output::Still) && args.traces.len() != 1 {
         return Err(Failure::input(format!(
             "--out {}: a still shows one trace, not {}; give one, or a .webm for a video of all",
@@ -173,6 +182,7 @@ fn motion_failure(e: MotionError) -> Failure {
         MotionError::Joints { .. }
         | MotionError::Empty { .. }
         | MotionError::OutOfRange { .. }
+        | MotionError::TooLong { .. }
         | MotionError::Camera(_) => Failure::input(e),
         e => Failure::output(e),
     }

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use super::{caption, frame_count, MotionError, MotionOptions, Replay, Video, VideoInfo};
+use super::{bounded_frame_count, caption, MotionError, MotionOptions, Replay, Video, VideoInfo};
 use crate::mujoco::render::{on_own_thread, Camera, Frame, Framing, Overlay, Renderer};
 use crate::mujoco::{Data, Model};
 
@@ -154,23 +154,26 @@ pub fn video_camera(
     Ok(camera_over(
         model,
         replays,
-        &video_instants(replays, options.fps),
+        &video_instants(replays, options.fps)?,
         options,
     )?
     .0)
 }
 
-/// The instants of the frames of a video of `replays`, s from each one's start.
-fn video_instants(replays: &[Replay<'_>], fps: u32) -> Vec<f64> {
-    let duration = replays
+/// The instants of the frames of a video of `replays`, s from each one's start, as long as the
+/// longest; counted before they are made ([`bounded_frame_count`]).
+fn video_instants(replays: &[Replay<'_>], fps: u32) -> Result<Vec<f64>, MotionError> {
+    let longest = replays
         .iter()
         .map(|r| (r, r.shown()))
         .filter(|&(_, n)| n > 0)
-        .map(|(r, n)| r.duration(n))
-        .fold(0.0, f64::max);
-    (0..frame_count(duration, fps))
-        .map(|f| f as f64 / f64::from(fps))
-        .collect()
+        .map(|(r, n)| (r, r.duration(n)))
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    let frames = match longest {
+        Some((r, duration)) => bounded_frame_count(&r.title, duration, fps)?,
+        None => 1,
+    };
+    Ok((0..frames).map(|f| f as f64 / f64::from(fps)).collect())
 }
 
 /// Writes `path` (a `.webm`): every replay side by side, each with its ghost and caption, at
@@ -195,7 +198,7 @@ fn render_video(
     path: &Path,
     options: &MotionOptions,
 ) -> Result<VideoInfo, MotionError> {
-    let instants = video_instants(replays, options.fps);
+    let instants = video_instants(replays, options.fps)?;
     let (mut studio, shown) = Studio::new(model, replays, &instants, replays.len(), 1, options)?;
     let mut video = Video::create(
         path,

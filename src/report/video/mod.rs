@@ -69,6 +69,23 @@ pub enum MotionError {
     /// Nothing to show.
     #[error("no motion to show")]
     NothingToShow,
+    /// A motion too long to show at the frame rate asked.
+    #[error(
+        "{title}: {duration} s at {fps} frames per second would be {frames} frames; expected at \
+         most {MAX_FRAMES} (a lower frame rate needs fewer)",
+        duration = crate::format::number(*.duration),
+        frames = crate::format::number(*.frames)
+    )]
+    TooLong {
+        /// The motion (e.g. the trace file).
+        title: String,
+        /// Its length, s.
+        duration: f64,
+        /// The frame rate asked for, frames per second.
+        fps: u32,
+        /// The frames it would take.
+        frames: f64,
+    },
     /// A size or rate is out of range.
     #[error("{what}: expected {expected}")]
     OutOfRange {
@@ -205,6 +222,33 @@ pub fn frame_count(duration: f64, fps: u32) -> usize {
     }
 }
 
+/// The most frames a video may have: the longest allowed run (3 600 000 steps of the largest dt,
+/// 0.1 s: 360 000 s) at 1 frame per second, so that any run's trace can be shown at some rate;
+/// the longest run at dt = 1 ms (3600 s) at the default 30 frames per second is 108 000. What the
+/// frames cost before one is drawn (each one's instant, and the two configurations per panel the
+/// camera frames: 40 bytes a frame and panel) is then at most 30 MB for two panels; drawing them
+/// takes hours (llvmpipe draws 5 to 20 a second).
+pub const MAX_FRAMES: usize = 360_000;
+
+/// [`frame_count`] of a motion `title` lasting `duration` s, if it is at most [`MAX_FRAMES`].
+///
+/// # Errors
+/// [`MotionError::TooLong`]: more frames than [`MAX_FRAMES`], or a duration that is not finite.
+pub fn bounded_frame_count(title: &str, duration: f64, fps: u32) -> Result<usize, MotionError> {
+    // As `frame_count` counts them, before the count is made an integer.
+    let frames = (duration * f64::from(fps) - 1e-9).ceil();
+    if duration.is_finite() && frames <= MAX_FRAMES as f64 {
+        Ok(frame_count(duration, fps))
+    } else {
+        Err(MotionError::TooLong {
+            title: title.to_string(),
+            duration,
+            fps,
+            frames,
+        })
+    }
+}
+
 /// The caption of a panel: the motion's title, the time shown (`t` s from its start, and
 /// whether the recording has ended before the frame's instant: a shorter or diverged iteration
 /// held at its last finite sample) and, if drawn, what the ghost is.
@@ -240,6 +284,18 @@ mod tests {
         assert_eq!(frame_count(0.11, 30), 4);
         assert_eq!(frame_count(0.0, 30), 1);
         assert_eq!(frame_count(f64::NAN, 30), 1);
+    }
+
+    #[test]
+    fn frames_are_bounded_before_they_are_counted() {
+        // 12 000 s at 30 frames/s is exactly the bound; a frame more is refused, and so are
+        // durations whose frame count does not fit any integer.
+        assert_eq!(bounded_frame_count("x", 12_000.0, 30).unwrap(), MAX_FRAMES);
+        for d in [12_000.04, 1e7, 1e15, 1e300, f64::INFINITY, f64::NAN] {
+            let e = bounded_frame_count("x.csv", d, 30).unwrap_err();
+            assert!(matches!(e, MotionError::TooLong { .. }), "{d}: {e}");
+            assert!(e.to_string().starts_with("x.csv: "), "{e}");
+        }
     }
 
     #[test]
