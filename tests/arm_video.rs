@@ -471,7 +471,7 @@ fn render_refuses_what_is_not_a_trace_of_its_model() {
         (&["short.csv"], "short.csv, line 2: 3 fields, expected 15"),
         (
             &["word.csv"],
-            "word.csv, line 2: q_d2 [rad]: \"x\" is not a number",
+            "word.csv, line 2: column 3 (q_d2 [rad]) is not a number",
         ),
         (&["empty.csv"], "empty.csv: the trace has no sample"),
     ];

@@ -6,7 +6,7 @@ use std::time::Instant;
 use clap::Args;
 
 use mj_ilc::plant::{load_arm, PlantFactory};
-use mj_ilc::report::trace_csv::{read_trace_csv, TraceFile};
+use mj_ilc::report::trace_csv::{open_trace_csv, TraceFile};
 use mj_ilc::report::video::{self, MotionError, MotionOptions, Replay};
 
 use crate::scenario_args::positive_count;
@@ -64,22 +64,22 @@ pub fn render(args: &RenderArgs) -> Result<(), Failure> {
     let model = arm.mujoco_model().ok_or_else(|| {
         Failure::input(format!("{}: not a model MuJoCo can draw", arm.info().name))
     })?;
-    let traces: Vec<TraceFile> = args
-        .traces
-        .iter()
-        .map(|p| read_trace_csv(p).map_err(Failure::input))
-        .collect::<Result<_, _>>()?;
-    for (path, trace) in args.traces.iter().zip(&traces) {
-        if trace.joints() != arm.info().dof() {
+    let mut traces: Vec<TraceFile> = Vec::with_capacity(args.traces.len());
+    for path in &args.traces {
+        // The header's joints are checked before a row is read: a trace of another arm costs
+        // nothing, and the samples held are those of this model's joints.
+        let reader = open_trace_csv(path).map_err(Failure::input)?;
+        if reader.joints() != arm.info().dof() {
             return Err(Failure::input(format!(
                 "{}: a trace of {} joints, but the model {} has {} (nq); give the run's plant \
                  with --model",
                 path.display(),
-                trace.joints(),
+                reader.joints(),
                 arm.info().name,
                 arm.info().dof()
             )));
         }
+        traces.push(reader.read().map_err(Failure::input)?);
     }
     let replays: Vec<Replay<'_>> = args
         .traces
