@@ -25,5 +25,5 @@ pub use summary::{Summary, WarningEntry, SUMMARY_SCHEMA_VERSION};
 pub use table::{table_header, table_row};
 #[cfg(feature = "render")]
 pub(crate) use write::write_png;
-pub(crate) use write::{temp_beside, write_text, write_via_temp};
+pub(crate) use write::{open_through, temp_beside, write_text, write_via_temp, Destination};
 pub use write::{write_json, write_study_json};

@@ -178,7 +178,7 @@ impl Destination {
 
 /// Opens a device, FIFO or socket `path` for writing straight through; a FIFO that no process
 /// reads is an error at once, not a wait for ever.
-fn open_through(path: &Path) -> std::io::Result<std::fs::File> {
+pub(crate) fn open_through(path: &Path) -> std::io::Result<std::fs::File> {
     use std::os::unix::fs::OpenOptionsExt as _;
     let file = std::fs::OpenOptions::new()
         .write(true)

@@ -1,11 +1,15 @@
 //! WebM video from RGB frames, encoded by Debian's `ffmpeg` (VP8): the frames are piped to it as
-//! raw RGB, as MuJoCo's `record` sample does. The file is written under a unique temporary name
-//! in the target folder and renamed into place when ffmpeg has finished, so a failed or killed
-//! encoding leaves no partial video.
+//! raw RGB, as MuJoCo's `record` sample does. The file is written unnamed in the target folder
+//! and linked into place when ffmpeg has finished and the file is checked (`output.rs`), so a
+//! failed or killed encoding leaves no partial video. An ffmpeg that takes no frame, or does not
+//! finish, for [`STALL_TIMEOUT`] is stopped, and the video fails, rather than waited for ever.
 
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, Command, Stdio};
+use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+use super::output::Output;
+use super::pipe::{self, PipeFault, StderrTail};
 
 /// Why a video could not be made. Every variant says what to do or names the file.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +51,27 @@ pub enum VideoError {
         #[source]
         source: std::io::Error,
     },
+    /// ffmpeg made no progress for the stall timeout, and was stopped.
+    #[error(
+        "{path}: ffmpeg {what} for {seconds} s, and was stopped (it hangs; \
+         {STALL_VARIABLE} sets how many seconds to wait)"
+    )]
+    Stalled {
+        /// The video.
+        path: PathBuf,
+        /// What it did not do (`took none of frame 3`).
+        what: String,
+        /// The stall timeout, s.
+        seconds: f64,
+    },
+    /// ffmpeg said it succeeded, but what it wrote is not a video.
+    #[error("{path}: {reason}, though it reported success")]
+    NotAVideo {
+        /// The video.
+        path: PathBuf,
+        /// What is wrong with the file.
+        reason: &'static str,
+    },
     /// ffmpeg stopped with an error.
     #[error("{path}: ffmpeg failed ({status}): {stderr}")]
     Encoder {
@@ -59,15 +84,38 @@ pub enum VideoError {
     },
 }
 
+/// How long ffmpeg may take no byte of a frame, or (its input closed) neither grow the video nor
+/// exit, before it is taken to hang: 30 s. ffmpeg takes a frame as soon as it has encoded the ones
+/// before (measured with these settings on two shared cores, ffmpeg's test pattern, busier than
+/// any arm: 0.09 s a frame at 1280 × 480, a run's video, and 2.2 s at 8192 × 4096, the largest
+/// allowed), and when its input ends it writes the last frames and the cues; 30 s without a byte
+/// taken or written is a hung encoder, not a slow one. [`STALL_VARIABLE`] overrides it.
+pub const STALL_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// The environment variable that sets the stall timeout, in seconds (0.1 to 3600; any other
+/// value is ignored): for a machine slower than any measured, and for tests of a hung encoder.
+pub const STALL_VARIABLE: &str = "MJ_ILC_ENCODER_STALL_S";
+
+/// [`STALL_TIMEOUT`], or what [`STALL_VARIABLE`] sets.
+fn stall_timeout() -> Duration {
+    std::env::var(STALL_VARIABLE)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|s| (0.1..=3600.0).contains(s))
+        .map_or(STALL_TIMEOUT, Duration::from_secs_f64)
+}
+
 /// A WebM file being encoded; dropped without [`Video::finish`], the encoder is stopped and its
-/// temporary file removed.
+/// file, unnamed, is gone.
 #[derive(Debug)]
 pub struct Video {
     path: PathBuf,
-    tmp: Option<tempfile::TempPath>,
+    /// `None` once finished.
+    output: Option<Output>,
     child: Child,
     stdin: Option<ChildStdin>,
-    stderr: Option<std::thread::JoinHandle<String>>,
+    stderr: StderrTail,
+    stall: Duration,
     frame_bytes: usize,
     fps: u32,
     frames: usize,
@@ -82,15 +130,47 @@ pub struct VideoInfo {
     pub duration: f64,
 }
 
-/// Most characters of ffmpeg's output a message quotes.
-const STDERR_TAIL: usize = 600;
+/// ffmpeg, reading raw RGB frames of `width` × `height` at `fps` on its input and writing VP8 in
+/// WebM to the output given after these arguments.
+fn ffmpeg(width: u32, height: u32, fps: u32) -> Command {
+    let mut command = Command::new("ffmpeg");
+    command
+        .args([
+            "-hide_banner",
+            "-nostdin",
+            "-nostats",
+            "-loglevel",
+            "error",
+            "-y",
+        ])
+        .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
+        .args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string()])
+        .args(["-i", "pipe:0"])
+        // VP8 at a constant quality, real-time speed; yuv420p plays everywhere.
+        .args([
+            "-c:v", "libvpx", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "10",
+        ])
+        .args([
+            "-deadline",
+            "realtime",
+            "-cpu-used",
+            "8",
+            "-auto-alt-ref",
+            "0",
+        ])
+        .args(["-f", "webm"]);
+    command
+}
 
 impl Video {
     /// Starts encoding `path` (a `.webm`): `width` × `height` pixels (even, at least 16), `fps`
-    /// frames per second.
+    /// frames per second. A `path` that is a device, a FIFO or a socket is written straight
+    /// through (and cannot be checked afterwards); any other is replaced only when the video is
+    /// whole.
     ///
     /// # Errors
-    /// A size or rate out of range; the folder cannot be written in; ffmpeg cannot be started.
+    /// A size or rate out of range; `path` is a folder or its folder cannot be written in;
+    /// ffmpeg cannot be started.
     pub fn create(path: &Path, width: u32, height: u32, fps: u32) -> Result<Video, VideoError> {
         for (what, v) in [("width", width), ("height", height)] {
             if !(16..=8192).contains(&v) || v % 2 != 0 {
@@ -106,65 +186,43 @@ impl Video {
                 expected: "1 to 240 frames per second",
             });
         }
-        let tmp = crate::report::temp_beside(path).map_err(|source| VideoError::Write {
+        let write_error = |source| VideoError::Write {
             path: path.to_path_buf(),
             source,
-        })?;
-        let mut child = Command::new("ffmpeg")
-            .args([
-                "-hide_banner",
-                "-nostdin",
-                "-nostats",
-                "-loglevel",
-                "error",
-                "-y",
-            ])
-            .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
-            .args(["-s", &format!("{width}x{height}"), "-r", &fps.to_string()])
-            .args(["-i", "pipe:0"])
-            // VP8 at a constant quality, real-time speed; yuv420p plays everywhere.
-            .args([
-                "-c:v", "libvpx", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "10",
-            ])
-            .args([
-                "-deadline",
-                "realtime",
-                "-cpu-used",
-                "8",
-                "-auto-alt-ref",
-                "0",
-            ])
-            .args(["-f", "webm"])
-            .arg(&*tmp)
+        };
+        let output = Output::create(path).map_err(write_error)?;
+        let (target, stdout) = output.for_ffmpeg().map_err(write_error)?;
+        let mut child = ffmpeg(width, height, fps)
+            .arg(target)
             .stdin(Stdio::piped())
-            .stdout(Stdio::null())
+            .stdout(stdout)
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|source| VideoError::NoEncoder { source })?;
-        // ffmpeg's messages are read as they come, so it never blocks on a full pipe.
-        let stderr = child.stderr.take().map(|mut e| {
-            std::thread::spawn(move || {
-                let mut text = String::new();
-                let _ = e.read_to_string(&mut text);
-                text
-            })
-        });
-        Ok(Video {
+        let stderr = StderrTail::read(child.stderr.take());
+        let video = Video {
             path: path.to_path_buf(),
-            tmp: Some(tmp),
+            output: Some(output),
             stdin: child.stdin.take(),
             child,
             stderr,
+            stall: stall_timeout(),
             frame_bytes: width as usize * height as usize * 3,
             fps,
             frames: 0,
-        })
+        };
+        // Dropped on an error, the video stops ffmpeg.
+        if let Some(stdin) = &video.stdin {
+            pipe::set_nonblocking(stdin).map_err(write_error)?;
+        }
+        Ok(video)
     }
 
     /// Appends one frame: `width × height` RGB pixels, rows top-down.
     ///
     /// # Errors
-    /// The frame has another size; ffmpeg stopped (its message is returned).
+    /// The frame has another size; ffmpeg stopped (its message is returned), or took none of
+    /// the frame for the stall timeout (it is stopped).
     pub fn push(&mut self, rgb: &[u8]) -> Result<(), VideoError> {
         if rgb.len() != self.frame_bytes {
             return Err(VideoError::BadFrame {
@@ -174,21 +232,25 @@ impl Video {
             });
         }
         let written = match &mut self.stdin {
-            Some(stdin) => stdin.write_all(rgb),
-            None => Err(std::io::Error::from(std::io::ErrorKind::BrokenPipe)),
+            Some(stdin) => pipe::write_within(stdin, rgb, self.stall),
+            None => Err(PipeFault::Io(std::io::ErrorKind::BrokenPipe.into())),
         };
-        if let Err(e) = written {
-            // ffmpeg has gone: what it said is the reason.
-            self.stdin = None;
-            let status = self
-                .child
-                .wait()
-                .map_or_else(|_| e.to_string(), |s| s.to_string());
-            return Err(VideoError::Encoder {
-                path: self.path.clone(),
-                status,
-                stderr: self.stderr_text(),
-            });
+        match written {
+            Ok(()) => {}
+            Err(PipeFault::Stalled) => {
+                self.stop();
+                return Err(self.stalled(format!("took none of frame {}", self.frames)));
+            }
+            Err(PipeFault::Io(e)) => {
+                // ffmpeg has gone: what it said is the reason.
+                drop(self.stdin.take());
+                let status = self.wait_within()?;
+                return Err(VideoError::Encoder {
+                    path: self.path.clone(),
+                    status: status.map_or_else(|| e.to_string(), |s| s.to_string()),
+                    stderr: self.stderr.text(),
+                });
+            }
         }
         self.frames += 1;
         Ok(())
@@ -199,55 +261,91 @@ impl Video {
         self.frames
     }
 
-    fn stderr_text(&mut self) -> String {
-        let text = self
-            .stderr
-            .take()
-            .and_then(|h| h.join().ok())
-            .unwrap_or_default();
-        let text = text.trim().replace('\n', "; ");
-        let text = text.as_str();
-        match text.char_indices().rev().nth(STDERR_TAIL) {
-            Some((at, _)) => format!("…{}", &text[at..]),
-            None => text.to_string(),
+    fn stalled(&self, what: String) -> VideoError {
+        VideoError::Stalled {
+            path: self.path.clone(),
+            what,
+            seconds: self.stall.as_secs_f64(),
         }
     }
 
-    /// Ends the stream, waits for ffmpeg and puts the video in place.
+    /// Stops ffmpeg, at once.
+    fn stop(&mut self) {
+        drop(self.stdin.take());
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    /// Waits for ffmpeg to exit, its input closed, for as long as it makes progress (the video
+    /// grows) and at least the stall timeout; `None` if its status cannot be had.
     ///
     /// # Errors
-    /// No frame was pushed; ffmpeg failed; the file cannot be renamed into place.
+    /// It neither exits nor writes for the stall timeout: it is stopped.
+    fn wait_within(&mut self) -> Result<Option<ExitStatus>, VideoError> {
+        let size = |v: &Video| v.output.as_ref().and_then(Output::size);
+        let mut last = size(self);
+        let mut progress = Instant::now();
+        loop {
+            match self.child.try_wait() {
+                Ok(Some(status)) => return Ok(Some(status)),
+                Ok(None) => {}
+                Err(_) => return Ok(None),
+            }
+            let now = size(self);
+            if now != last {
+                last = now;
+                progress = Instant::now();
+            }
+            if progress.elapsed() >= self.stall {
+                self.stop();
+                return Err(self.stalled("neither finished the video nor exited".into()));
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// Ends the stream, waits for ffmpeg, checks that it wrote a WebM and puts it in place.
+    ///
+    /// # Errors
+    /// No frame was pushed; ffmpeg failed or hung; what it wrote is empty or not a WebM; the
+    /// file cannot be put in place.
     pub fn finish(mut self) -> Result<VideoInfo, VideoError> {
         drop(self.stdin.take());
-        let status = self.child.wait().map_err(|source| VideoError::Write {
-            path: self.path.clone(),
-            source,
-        })?;
+        let status = self.wait_within()?;
         // At `-loglevel error` ffmpeg says nothing when all went well; what it says is an error,
         // even with exit status 0, which it gives when writing the file's end fails ("Error
         // writing trailer of …: No space left on device").
-        let said = self.stderr_text();
-        if !status.success() || self.frames == 0 || !said.is_empty() {
+        let said = self.stderr.text();
+        let succeeded = status.is_some_and(|s| s.success());
+        if !succeeded || self.frames == 0 || !said.is_empty() {
             return Err(VideoError::Encoder {
                 path: self.path.clone(),
-                status: if self.frames == 0 {
-                    "no frames".into()
-                } else if status.success() {
-                    format!("{status}, with errors")
-                } else {
-                    status.to_string()
+                status: match status {
+                    _ if self.frames == 0 => "no frames".into(),
+                    Some(s) if s.success() => format!("{s}, with errors"),
+                    Some(s) => s.to_string(),
+                    None => "its exit status is unknown".into(),
                 },
                 stderr: said,
             });
         }
-        let tmp = self.tmp.take().ok_or_else(|| VideoError::Write {
-            path: self.path.clone(),
-            source: std::io::Error::other("the temporary file is gone"),
+        let write_error = |path: &Path, source| VideoError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        let output = self.output.take().ok_or_else(|| {
+            write_error(
+                &self.path,
+                std::io::Error::other("the video's file is gone"),
+            )
         })?;
-        tmp.persist(&self.path).map_err(|e| VideoError::Write {
-            path: self.path.clone(),
-            source: e.error,
-        })?;
+        if let Some(reason) = output.fault().map_err(|e| write_error(&self.path, e))? {
+            return Err(VideoError::NotAVideo {
+                path: self.path.clone(),
+                reason,
+            });
+        }
+        output.persist().map_err(|e| write_error(&self.path, e))?;
         Ok(VideoInfo {
             frames: self.frames,
             duration: self.frames as f64 / f64::from(self.fps),
@@ -257,11 +355,9 @@ impl Video {
 
 impl Drop for Video {
     fn drop(&mut self) {
-        if self.tmp.is_some() {
-            // Not finished: stop the encoder; the temporary file goes with `tmp`.
-            drop(self.stdin.take());
-            let _ = self.child.kill();
-            let _ = self.child.wait();
+        if self.output.is_some() {
+            // Not finished: stop the encoder; its file goes with `output`.
+            self.stop();
         }
     }
 }

@@ -10,8 +10,10 @@
 mod encoder;
 #[cfg(feature = "render")]
 mod frames;
+mod output;
+mod pipe;
 
-pub use encoder::{Video, VideoError, VideoInfo};
+pub use encoder::{Video, VideoError, VideoInfo, STALL_TIMEOUT, STALL_VARIABLE};
 #[cfg(feature = "render")]
 pub use frames::{video_camera, write_still, write_video, STILL_INSTANTS};
 
