@@ -76,7 +76,8 @@ pub enum VideoOutcome {
         /// Wall-clock time of rendering and encoding both, s.
         seconds: f64,
     },
-    /// This machine cannot render or encode; the run's other files are written.
+    /// This machine cannot render or encode, or the still or the video failed; the run's other
+    /// files are written.
     Skipped {
         /// Why, in one line.
         reason: String,
@@ -102,9 +103,10 @@ impl RunFiles {
 
     /// Also writes `motion.webm` (the first and the last iteration side by side, each over its
     /// ghost q_d) and `arm_k<N>.png` (a still of the last), drawn from `arm`, the arm the plant
-    /// was made from; the page shows them. If this machine cannot render or encode, or the plant
-    /// is not one MuJoCo can draw, the video is skipped (see [`Written::video`]) and the rest is
-    /// written.
+    /// was made from; the page shows them. If this machine cannot render or encode, the plant is
+    /// not one MuJoCo can draw, or the still or the video fails (an ffmpeg that hangs is stopped
+    /// after [`super::video::STALL_TIMEOUT`]), the video is skipped with the reason (see
+    /// [`Written::video`]) and the rest is written.
     pub fn with_video(mut self, arm: Arc<dyn PlantFactory>, options: MotionOptions) -> Self {
         self.video = Some((arm, options));
         self
@@ -189,7 +191,6 @@ impl RunFiles {
                 self.video
                     .as_ref()
                     .map(|(arm, options)| self.write_motion(&first, arm.as_ref(), options))
-                    .transpose()
             },
         );
         let mut page_figures = Vec::new();
@@ -201,7 +202,6 @@ impl RunFiles {
             });
             written.extend([png, svg]);
         }
-        let video = video?;
         written.extend(video.iter().flat_map(|v| v.files(&self.dir)));
         let page = Page {
             label,
@@ -238,24 +238,25 @@ impl RunFiles {
     }
 
     /// Renders `motion.webm` (the first and the last iteration) and the still of the last;
-    /// a machine that cannot render or encode gives [`VideoOutcome::Skipped`].
+    /// a machine that cannot render or encode, or a failure of either, gives
+    /// [`VideoOutcome::Skipped`].
     #[cfg(feature = "render")]
     fn write_motion(
         &self,
         first: &Trace,
         arm: &dyn PlantFactory,
         options: &MotionOptions,
-    ) -> Result<VideoOutcome, OutputError> {
+    ) -> VideoOutcome {
         use super::video::{self, MotionError, Replay};
         let started = std::time::Instant::now();
         let Some(model) = arm.mujoco_model() else {
-            return Ok(VideoOutcome::Skipped {
+            return VideoOutcome::Skipped {
                 reason: format!(
                     "the plant {} is not MuJoCo's: there is no model to draw",
                     arm.info().name
                 ),
                 still: None,
-            });
+            };
         };
         let last_title = format!("last iteration, k = {}", self.last_k);
         let replays = [
@@ -264,49 +265,49 @@ impl RunFiles {
         ];
         let video_path = self.dir.join(VIDEO_FILE);
         let still = format!("arm_k{}.png", self.last_k);
-        let failed = |path: PathBuf, e: MotionError| OutputError::Motion {
-            path,
-            source: Box::new(e),
+        // The run's results matter more than its pictures: a still or a video that cannot be
+        // made, because this machine cannot (no EGL, no ffmpeg) or because it failed (an ffmpeg
+        // that hangs or writes nothing, a renderer error), is skipped with its reason, and the
+        // run's other files are written. The reason names the file as the result set will hold
+        // it, not in the staging folder that is renamed when the run is committed.
+        let staging = format!("{}/", self.dir.display());
+        let failed = |e: MotionError| {
+            let reason = e.to_string().replace(&staging, "");
+            if e.is_unavailable() {
+                reason
+            } else {
+                format!("failed: {reason}")
+            }
         };
         // The still needs only the renderer, the video ffmpeg as well: without ffmpeg the page
         // still shows the still.
-        match video::write_still(model, &replays[1], &self.dir.join(&still), options) {
-            Ok(()) => {}
-            Err(e) if e.is_unavailable() => {
-                return Ok(VideoOutcome::Skipped {
-                    reason: e.to_string(),
-                    still: None,
-                })
-            }
-            Err(e) => return Err(failed(self.dir.join(&still), e)),
+        if let Err(e) = video::write_still(model, &replays[1], &self.dir.join(&still), options) {
+            return VideoOutcome::Skipped {
+                reason: failed(e),
+                still: None,
+            };
         }
         match video::write_video(model, &replays, &video_path, options) {
-            Ok(info) => Ok(VideoOutcome::Written {
+            Ok(info) => VideoOutcome::Written {
                 frames: info.frames,
                 duration: info.duration,
                 still,
                 seconds: started.elapsed().as_secs_f64(),
-            }),
-            Err(e) if e.is_unavailable() => Ok(VideoOutcome::Skipped {
-                reason: e.to_string(),
+            },
+            Err(e) => VideoOutcome::Skipped {
+                reason: failed(e),
                 still: Some(still),
-            }),
-            Err(e) => Err(failed(video_path, e)),
+            },
         }
     }
 
     /// Without the `render` feature there is no renderer: the video is skipped, and says why.
     #[cfg(not(feature = "render"))]
-    fn write_motion(
-        &self,
-        _: &Trace,
-        _: &dyn PlantFactory,
-        _: &MotionOptions,
-    ) -> Result<VideoOutcome, OutputError> {
-        Ok(VideoOutcome::Skipped {
+    fn write_motion(&self, _: &Trace, _: &dyn PlantFactory, _: &MotionOptions) -> VideoOutcome {
+        VideoOutcome::Skipped {
             reason: super::video::MotionError::NoRenderer.to_string(),
             still: None,
-        })
+        }
     }
 }
 
