@@ -115,7 +115,9 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
     let set = result_set(&args.output.out)?;
     let progress = Progress::new(compare::variants().len(), "law");
     let body =
-        compare::run_all(&base, &plant_name, &arm, &|| progress.inc()).map_err(Failure::output)?;
+        // A run that cannot start (the scenario does not fit the plant) is bad input, as for
+        // the main job.
+        compare::run_all(&base, &plant_name, &arm, &|| progress.inc()).map_err(Failure::input)?;
     progress.finish();
     let rows = &body.laws;
 
@@ -185,7 +187,7 @@ pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
         })
         .map_err(|e| match e {
             EtaLimitError::Bracket { .. } => Failure::input(format!("{e} (--low, --high)")),
-            other => Failure::output(other),
+            other => Failure::input(other),
         })?;
     outp!("{}", report::tables::eta_limit_text(&base, &limits));
     #[derive(Serialize)]

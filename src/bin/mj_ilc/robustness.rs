@@ -68,7 +68,8 @@ pub fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let progress = Progress::new(cases.len() * study.plant_count(), "run");
     let rows = study.run(cases, &|| progress.inc());
     progress.finish();
-    let rows = rows.map_err(Failure::output)?;
+    // Every error of the study's runs is its input's: a plant or scenario that does not fit.
+    let rows = rows.map_err(Failure::input)?;
     outp!("{}", report::tables::robustness_table(&rows));
     #[derive(Serialize)]
     struct Body<'a> {
