@@ -11,6 +11,17 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// `v` with `decimals` digits after the point while it is below 1e6 in magnitude, in scientific
+/// notation with as many beyond (a diverging torque, a range given as 1e300): never hundreds of
+/// digits.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    if v.abs() < 1e6 || !v.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.decimals$e}")
+    }
+}
+
 /// A size in bytes as people write it: `1 GiB`, `64 MiB`, `512 KiB`, or `100 bytes`.
 pub fn bytes(n: u64) -> String {
     match n {
@@ -23,7 +34,17 @@ pub fn bytes(n: u64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::number;
+    use super::{fixed, number};
+
+    /// Fixed point for ordinary values, scientific for huge ones; never long.
+    #[test]
+    fn fixed_is_fixed_until_it_would_be_long() {
+        assert_eq!(fixed(12.345678, 4), "12.3457");
+        assert_eq!(fixed(-0.5, 2), "-0.50");
+        assert_eq!(fixed(1e300, 4), "1.0000e300");
+        assert_eq!(fixed(f64::NAN, 3), "NaN");
+        assert!(fixed(-1.5e200, 3).len() < 12);
+    }
 
     /// Short in every range, and exact: the text parses back to the same bits.
     #[test]

@@ -59,9 +59,8 @@ pub enum ControllerError {
     },
     /// The period is not a finite number > 0, or the horizon is not a whole number of periods.
     #[error(
-        "a horizon of {duration} s sampled every {dt} s: expected a period > 0 that divides the \
-         horizon"
-    )]
+        "a horizon of {duration_} s sampled every {dt_} s: expected a period > 0 that divides the \
+         horizon", duration_ = crate::format::number(*.duration), dt_ = crate::format::number(*.dt))]
     Period {
         /// The trajectory's horizon T, s.
         duration: f64,
@@ -69,7 +68,7 @@ pub enum ControllerError {
         dt: f64,
     },
     /// A learning option out of range.
-    #[error("learning option {option} = {value}: expected {expected}")]
+    #[error("learning option {option} = {value_}: expected {expected}", value_ = crate::format::number(*.value))]
     Option {
         /// `lead_samples`, `qfilter_hz` or `forgetting`.
         option: &'static str,

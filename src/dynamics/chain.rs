@@ -128,7 +128,7 @@ pub enum ChainError {
         problem: Box<ChainError>,
     },
     /// A gravity component is not finite.
-    #[error("gravity[{index}]: {value} is not allowed: expected a finite number, m/s²")]
+    #[error("gravity[{index}]: {value_} is not allowed: expected a finite number, m/s²", value_ = crate::format::number(*.value))]
     Gravity {
         /// Component 0, 1 or 2.
         index: usize,
@@ -136,7 +136,7 @@ pub enum ChainError {
         value: f64,
     },
     /// A number of a body is outside its allowed range (or not finite).
-    #[error("bodies[{body}] ({name:?}).{field}: {value} is not allowed: expected {expected}")]
+    #[error("bodies[{body}] ({name:?}).{field}: {value_} is not allowed: expected {expected}", value_ = crate::format::number(*.value))]
     OutOfRange {
         /// Index of the body.
         body: usize,
@@ -164,9 +164,8 @@ pub enum ChainError {
     },
     /// A quaternion or axis is not of unit length.
     #[error(
-        "bodies[{body}] ({name:?}).{field}: length {norm} is not allowed: expected a unit vector \
-         (length 1 within {UNIT_TOLERANCE:e})"
-    )]
+        "bodies[{body}] ({name:?}).{field}: length {norm_} is not allowed: expected a unit vector \
+         (length 1 within {UNIT_TOLERANCE:e})", norm_ = crate::format::number(*.norm))]
     NotUnit {
         /// Index of the body.
         body: usize,
@@ -179,9 +178,8 @@ pub enum ChainError {
     },
     /// An inertia tensor is not symmetric.
     #[error(
-        "bodies[{body}] ({name:?}).inertia: [{row}][{col}] = {value} but [{col}][{row}] = \
-         {transposed}: expected a symmetric tensor"
-    )]
+        "bodies[{body}] ({name:?}).inertia: [{row}][{col}] = {value_} but [{col}][{row}] = \
+         {transposed_}: expected a symmetric tensor", value_ = crate::format::number(*.value), transposed_ = crate::format::number(*.transposed))]
     InertiaNotSymmetric {
         /// Index of the body.
         body: usize,

@@ -20,9 +20,8 @@ use super::NominalModel;
 pub enum DynamicsError {
     /// M(q) is not positive definite (only for a chain with massless links and no armature).
     #[error(
-        "the mass matrix is not positive definite: pivot {pivot} at joint {joint} (expected > 0; \
-         a massless link without armature?)"
-    )]
+        "the mass matrix is not positive definite: pivot {pivot_} at joint {joint} (expected > 0; \
+         a massless link without armature?)", pivot_ = crate::format::number(*.pivot))]
     MassMatrixNotPositiveDefinite {
         /// The joint at which the Cholesky factorisation failed.
         joint: usize,

@@ -52,7 +52,7 @@ impl Noise {
 pub enum SetupError {
     /// The plant's step is not the controller's control period, so the controller's time base
     /// would drift from the plant's.
-    #[error("the plant steps {plant} s but the controller samples every {controller} s")]
+    #[error("the plant steps {plant_} s but the controller samples every {controller_} s", plant_ = crate::format::number(*.plant), controller_ = crate::format::number(*.controller))]
     StepMismatch {
         /// The plant's step, s.
         plant: f64,

@@ -56,7 +56,7 @@ pub enum ArmError {
         actuator: String,
     },
     /// A gear other than 1.
-    #[error("actuator '{actuator}' has gear {gear} (expected 1)")]
+    #[error("actuator '{actuator}' has gear {gear_} (expected 1)", gear_ = crate::format::number(*.gear))]
     Gear {
         /// Its name.
         actuator: String,
@@ -65,9 +65,8 @@ pub enum ArmError {
     },
     /// Torque limits (`ctrlrange`, `forcerange`) that do not hold zero torque inside.
     #[error(
-        "actuator '{actuator}' limits its torque to [{lower}, {upper}] N·m: expected finite \
-         limits with lower < 0 < upper (a motor that can also apply no torque)"
-    )]
+        "actuator '{actuator}' limits its torque to [{lower_}, {upper_}] N·m: expected finite \
+         limits with lower < 0 < upper (a motor that can also apply no torque)", lower_ = crate::format::number(*.lower), upper_ = crate::format::number(*.upper))]
     BadLimits {
         /// Its name.
         actuator: String,

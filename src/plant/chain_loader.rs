@@ -49,9 +49,8 @@ pub enum NotASerialChain {
     /// A joint's reference position (`ref`, in `qpos0`) is not 0, so q = 0 is not the pose that
     /// `body_pos`/`body_quat` describe.
     #[error(
-        "joint {joint} (on body {body} {body_name:?}) has ref = {reference}: expected 0 (the chain \
-         description measures q from the body's pose in the file)"
-    )]
+        "joint {joint} (on body {body} {body_name:?}) has ref = {reference_}: expected 0 (the chain \
+         description measures q from the body's pose in the file)", reference_ = crate::format::number(*.reference))]
     JointReference {
         /// Joint index.
         joint: usize,

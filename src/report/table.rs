@@ -43,9 +43,5 @@ pub fn table_row(s: &IterationStats, limited: bool) -> String {
 
 /// A torque for the table: fixed point while it fits, scientific beyond (a diverging run).
 fn torque(v: f64) -> String {
-    if v.abs() < 1e6 {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.4e}")
-    }
+    crate::format::fixed(v, 4)
 }

@@ -170,21 +170,27 @@ fn check_joints(
     if nominal == plant {
         return Ok(());
     }
-    let names = |kinds: &[JointKind]| -> Vec<String> {
+    // The first joint that differs, not every joint: an arm may have thousands.
+    let at = nominal
+        .iter()
+        .zip(plant)
+        .position(|(a, b)| a != b)
+        .unwrap_or(nominal.len().min(plant.len()));
+    let kind = |kinds: &[JointKind]| {
         kinds
-            .iter()
-            .map(|k| format!("{k:?}").to_lowercase())
-            .collect()
+            .get(at)
+            .map_or("none".to_string(), |k| format!("{k:?}").to_lowercase())
     };
-    let (nominal_names, plant_names) = (names(&nominal), names(plant));
     Err(NominalError::Mismatch {
         path: path.to_path_buf(),
         what: format!(
-            "has {} joint(s) [{}], the plant has {} [{}]: expected the plant's joints, in order",
-            nominal_names.len(),
-            nominal_names.join(", "),
-            plant_names.len(),
-            plant_names.join(", ")
+            "has {} joint(s), the plant {}; joint {} is {} here and {} in the plant: expected the \
+             plant's joints, in order",
+            nominal.len(),
+            plant.len(),
+            at + 1,
+            kind(&nominal),
+            kind(plant)
         ),
     })
 }

@@ -104,9 +104,8 @@ pub const DEMAND_WARNING_FACTOR: f64 = 2.0;
 pub enum RunWarning {
     /// At k = 1 law (16) asked a joint for far more torque than its limit.
     #[error(
-        "k = 1: law (16) asked joint {joint} for up to {demand:.4} N·m, {factor:.3} times its \
-         limit of {limit} N·m; the command is saturated at {saturated_samples} of the samples"
-    )]
+        "k = 1: law (16) asked joint {joint} for up to {demand_} N·m, {factor_} times its \
+         limit of {limit_} N·m; the command is saturated at {saturated_samples} of the samples", limit_ = crate::format::number(*.limit), demand_ = crate::format::fixed(*.demand, 4), factor_ = crate::format::fixed(*.factor, 3))]
     DemandExceedsLimit {
         /// The joint, from 1.
         joint: usize,
@@ -144,10 +143,9 @@ pub enum RunWarning {
     /// The plant's motor clamps harder than the controller knows, so the torque applied is not
     /// always the one the controller recorded.
     #[error(
-        "the plant's motor on joint {joint} clamps at [{plant_lower}, {plant_upper}] N·m, inside \
+        "the plant's motor on joint {joint} clamps at [{plant_lower_}, {plant_upper_}] N·m, inside \
          the controller's limits {controller}: give the controller the plant's limits \
-         (limits.tau_max, or a nominal model with them)"
-    )]
+         (limits.tau_max, or a nominal model with them)", plant_lower_ = crate::format::number(*.plant_lower), plant_upper_ = crate::format::number(*.plant_upper))]
     PlantClampsHarder {
         /// The joint, from 1.
         joint: usize,

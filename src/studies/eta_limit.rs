@@ -32,7 +32,7 @@ pub struct Search {
 #[non_exhaustive]
 pub enum EtaLimitError {
     /// `low`, `high` or `tolerance` out of range.
-    #[error("low {low}, high {high}, tolerance {tolerance}: expected finite numbers with 0 < low < high and a tolerance of at least {MIN_TOLERANCE}")]
+    #[error("low {low_}, high {high_}, tolerance {tolerance_}: expected finite numbers with 0 < low < high and a tolerance of at least {MIN_TOLERANCE}", low_ = crate::format::number(*.low), high_ = crate::format::number(*.high), tolerance_ = crate::format::number(*.tolerance))]
     BadRange {
         /// The lower end.
         low: f64,
@@ -50,7 +50,7 @@ pub enum EtaLimitError {
         steps: usize,
     },
     /// An end of the range is on the wrong side of the limit.
-    #[error("lead {lead}: η = {eta} is {}; the low end must stay bounded and the high end must not", if *.bounded { "bounded" } else { "not bounded" })]
+    #[error("lead {lead}: η = {eta_} is {}; the low end must stay bounded and the high end must not", if *.bounded { "bounded" } else { "not bounded" }, eta_ = crate::format::number(*.eta))]
     Bracket {
         /// The lead.
         lead: usize,

@@ -72,7 +72,7 @@ pub enum SweepError {
         path: PathBuf,
     },
     /// More cases than [`MAX_CASES`].
-    #[error("{path}: {count} cases: expected at most {MAX_CASES}")]
+    #[error("{path}: {count_} cases: expected at most {MAX_CASES}", count_ = crate::format::number(*.count))]
     TooManyCases {
         /// The sweep file.
         path: PathBuf,

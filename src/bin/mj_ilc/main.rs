@@ -174,7 +174,7 @@ fn main() -> ExitCode {
     let pool = match thread_pool(None) {
         Ok(pool) => pool,
         Err(f) => {
-            errln!("error: {}", f.message);
+            errln!("error: {}", one_line(&f.message));
             return ExitCode::from(f.code);
         }
     };
@@ -200,8 +200,25 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            errln!("error: {}", f.message);
+            errln!("error: {}", one_line(&f.message));
             ExitCode::from(f.code)
         }
+    }
+}
+
+/// Longest error printed, characters: a message that lists what it found (files, joints) is
+/// cut there, whatever it found.
+const MAX_ERROR_CHARS: usize = 800;
+
+/// `message` on one line of at most [`MAX_ERROR_CHARS`] characters.
+fn one_line(message: &str) -> String {
+    let flat = message.replace(['\n', '\r'], " ");
+    match flat.char_indices().nth(MAX_ERROR_CHARS) {
+        Some((at, _)) => format!(
+            "{}… ({} characters in all)",
+            &flat[..at],
+            flat.chars().count()
+        ),
+        None => flat,
     }
 }

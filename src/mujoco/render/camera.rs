@@ -25,7 +25,7 @@ pub struct Camera {
 #[non_exhaustive]
 pub enum CameraError {
     /// A number is not finite.
-    #[error("camera {field} is {value}, not a finite number")]
+    #[error("camera {field} is {value_}, not a finite number", value_ = crate::format::number(*.value))]
     NotFinite {
         /// The parameter, e.g. `distance`.
         field: &'static str,
@@ -33,7 +33,7 @@ pub enum CameraError {
         value: f64,
     },
     /// A number is outside the range that makes a camera.
-    #[error("camera {field} is {value}, outside {range}")]
+    #[error("camera {field} is {value_}, outside {range}", value_ = crate::format::number(*.value))]
     OutOfRange {
         /// The parameter, e.g. `elevation`.
         field: &'static str,
@@ -56,7 +56,7 @@ pub enum CameraError {
         got: usize,
     },
     /// A configuration holds a non-finite value.
-    #[error("configuration {index}: qpos[{coordinate}] is {value}, not a finite number")]
+    #[error("configuration {index}: qpos[{coordinate}] is {value_}, not a finite number", value_ = crate::format::number(*.value))]
     NonFiniteConfiguration {
         /// Its position in the configurations given, from 0.
         index: usize,
@@ -71,9 +71,8 @@ pub enum CameraError {
     /// The camera would stand so far away that MuJoCo's far clipping plane
     /// (`<visual><map zfar>` × the model's extent) cuts the arm off.
     #[error(
-        "the framed arm reaches {reach} m from the camera, beyond the far clipping plane at \
-         {far} m (<visual><map zfar> times the model's extent)"
-    )]
+        "the framed arm reaches {reach_} m from the camera, beyond the far clipping plane at \
+         {far_} m (<visual><map zfar> times the model's extent)", reach_ = crate::format::number(*.reach), far_ = crate::format::number(*.far))]
     BeyondFarPlane {
         /// How far the farthest point framed is from the camera, m.
         reach: f64,

@@ -53,9 +53,8 @@ pub enum VideoError {
     },
     /// ffmpeg made no progress for the stall timeout, and was stopped.
     #[error(
-        "{path}: ffmpeg {what} for {seconds} s, and was stopped (it hangs; \
-         {STALL_VARIABLE} sets how many seconds to wait)"
-    )]
+        "{path}: ffmpeg {what} for {seconds_} s, and was stopped (it hangs; \
+         {STALL_VARIABLE} sets how many seconds to wait)", seconds_ = crate::format::number(*.seconds))]
     Stalled {
         /// The video.
         path: PathBuf,
