@@ -57,24 +57,31 @@ fn n14_a_long_chain_is_refused_in_one_short_line() {
     );
 }
 
-/// A value of 1e-300 in an error is written as 1e-300, not as 300 decimals.
+/// A value of −1e-300 in an error is written as -1e-300, not as 300 decimals: a nominal chain
+/// whose first link has that mass.
 #[test]
 fn n14_tiny_and_huge_numbers_are_written_short() {
     let dir = tempfile::tempdir().unwrap();
+    let chain = long_chain(2).replacen("\"mass\":0.1", "\"mass\":-1e-300", 1);
+    std::fs::write(dir.path().join("chain.json"), chain).unwrap();
+    std::fs::write(
+        dir.path().join("scenario.json"),
+        r#"{"nominal":{"model":"chain.json"}}"#,
+    )
+    .unwrap();
     let o = mj_ilc(
         dir.path(),
         &[
-            "eta-limit",
-            "--low",
-            "1e-300",
-            "--high",
-            "1e-301",
+            "--config",
+            "scenario.json",
+            "--iterations",
+            "1",
             "--out",
             "out",
         ],
     );
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("1e-300") && err.contains("1e-301"), "{err}");
+    assert!(err.contains("-1e-300") && err.contains("mass"), "{err}");
     assert!(err.len() < 400, "{err}");
 }
