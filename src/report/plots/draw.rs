@@ -215,7 +215,11 @@ fn x_range(figure: &Figure) -> (f64, f64) {
         .map(|p| p.0)
         .filter(|x| x.is_finite());
     let (lo, hi) = extent(xs);
-    if lo < hi {
+    if !lo.is_finite() {
+        // No point at all (a sweep whose every case failed): plotters would hang on an infinite
+        // range.
+        (0.0, 1.0)
+    } else if lo < hi {
         (lo, hi)
     } else {
         (lo - 0.5, lo + 0.5)
@@ -350,5 +354,25 @@ mod tests {
         };
         let (lo, hi) = y_range(&panel);
         assert!((lo - 1e-3 / 1.6).abs() < 1e-15 && (hi - 0.16).abs() < 1e-15);
+    }
+
+    /// A figure without a single point (a sweep whose every case failed) gets a finite x range:
+    /// an infinite one made plotters loop for ever.
+    #[test]
+    fn a_figure_without_points_has_a_finite_x_range() {
+        let figure = Figure {
+            name: "empty".into(),
+            title: String::new(),
+            x_label: String::new(),
+            x_ticks: Vec::new(),
+            panels: vec![Panel {
+                caption: String::new(),
+                y_label: String::new(),
+                log_y: true,
+                legend: Legend::UpperRight,
+                series: Vec::new(),
+            }],
+        };
+        assert_eq!(x_range(&figure), (0.0, 1.0));
     }
 }
