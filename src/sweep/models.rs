@@ -74,25 +74,66 @@ pub enum CaseError {
     /// The run could not start on that plant.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// The run panicked: a bug of `mj_ilc`, kept to this case.
+    #[error("mj_ilc panicked in this case's run (a bug; please report it): {message}")]
+    Panicked {
+        /// The panic's message.
+        message: String,
+    },
 }
 
 /// Runs `case` on its plant from `models`, with the d̂ check of [`checked_run::run`] at the
 /// iterations the main job checks ([`DhatCheck::default`]); `on_iteration` sees each iteration as
 /// it ends. Returns the plant's arm and the run.
 ///
+/// A panic in the run is caught and returned as this case's error, so that it fails this case
+/// alone (the plants are shared read-only, so no other case sees a half-done change).
+///
 /// # Errors
-/// The case's plant could not be loaded, or the case does not fit it.
+/// The case's plant could not be loaded, or the case does not fit it; the run panicked.
 pub fn run_case(
     case: &Case,
     models: &Models,
     on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
 ) -> Result<(Arc<dyn PlantFactory>, CheckedRun), CaseError> {
     let arm = models.get(&case.scenario)?;
-    let run = checked_run::run_scenario(
-        &case.scenario,
-        arm.as_ref(),
-        DhatCheck::default(),
-        on_iteration,
-    )?;
+    let run = caught(|| {
+        checked_run::run_scenario(
+            &case.scenario,
+            arm.as_ref(),
+            DhatCheck::default(),
+            on_iteration,
+        )
+        .map_err(CaseError::from)
+    })?;
     Ok((Arc::clone(arm), run))
+}
+
+/// `f()`, with a panic in it returned as [`CaseError::Panicked`].
+fn caught<T>(f: impl FnOnce() -> Result<T, CaseError>) -> Result<T, CaseError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "(no message)".into());
+        Err(CaseError::Panicked { message })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_in_a_run_is_that_cases_error() {
+        let e = caught::<()>(|| panic!("index out of bounds")).unwrap_err();
+        assert!(
+            matches!(&e, CaseError::Panicked { message } if message == "index out of bounds"),
+            "{e}"
+        );
+        let e = caught::<()>(|| panic!("{}", 3)).unwrap_err();
+        assert!(e.to_string().ends_with(": 3"), "{e}");
+        assert_eq!(caught(|| Ok(5)).unwrap(), 5);
+    }
 }
