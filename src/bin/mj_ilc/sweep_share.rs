@@ -6,15 +6,29 @@ use mj_ilc::sweep::Partition;
 use crate::sweep::RunArgs;
 use crate::Failure;
 
-/// An environment variable as a whole number; `None` if unset, an error naming it if not one.
+/// An environment variable as a whole number; `None` if unset, an error naming it if not one
+/// (not UTF-8 text included: it is set, so it is not taken for unset).
 fn env_number(name: &str) -> Result<Option<usize>, Failure> {
     match std::env::var(name) {
-        Err(_) => Ok(None),
+        Err(std::env::VarError::NotPresent) => Ok(None),
+        Err(std::env::VarError::NotUnicode(v)) => Err(Failure::input(format!(
+            "environment variable {name} = {}: not UTF-8 text; expected a whole number >= 0",
+            shown(&v.to_string_lossy())
+        ))),
         Ok(v) => v.trim().parse().map(Some).map_err(|_| {
             Failure::input(format!(
-                "environment variable {name} = {v:?}: expected a whole number >= 0"
+                "environment variable {name} = {}: expected a whole number >= 0",
+                shown(&v)
             ))
         }),
+    }
+}
+
+/// A variable's value for a message: quoted, and cut after 40 characters.
+fn shown(v: &str) -> String {
+    match v.char_indices().nth(40) {
+        Some((at, _)) => format!("{:?}…", &v[..at]),
+        None => format!("{v:?}"),
     }
 }
 
