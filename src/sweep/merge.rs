@@ -3,9 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
+use super::case_check::{check_case, InvalidCase};
 use super::figure::figure;
-use super::record::{cell, CaseRecord, CaseStatus, Merged, CASE, CASES, PLAN, SCHEMA_VERSION};
-use super::runner::{read_case, read_plan, PlanError};
+use super::folder::{case_folders, read_plan, FolderError};
+use super::record::{cell, CaseRecord, CaseStatus, Merged, CASES, SCHEMA_VERSION};
 use crate::report::plots::write_figure;
 use crate::report::{write_json, write_text, OutputError};
 
@@ -13,26 +16,20 @@ use crate::report::{write_json, write_text, OutputError};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum MergeError {
-    /// The folder is not a sweep's output, or holds something that is not one of its cases.
-    #[error("{path}: {reason}")]
-    NotASweep {
-        /// The folder or file.
-        path: PathBuf,
-        /// Why.
-        reason: String,
-    },
-    /// A case folder belongs to another sweep file.
+    /// The folder is not a sweep's output, its plan is not one, or it holds something that is
+    /// not one of its cases (see [`super::folder`]).
+    #[error(transparent)]
+    Folder(#[from] FolderError),
+    /// Case folders that are not finished cases of this sweep.
     #[error(
-        "{path}: a case of another sweep file (SHA-256 {found}; this folder's plan.json has \
-         {expected}): the folders of different sweeps cannot be merged"
+        "{first}{}; `mj_ilc sweep run` runs such a case again (moving its folder to replaced/)",
+        if *more == 0 { String::new() } else { format!(" (and {more} more case folders fail the check)") }
     )]
-    OtherSweep {
-        /// The case's `case.json`.
-        path: PathBuf,
-        /// Its sweep's SHA-256.
-        found: String,
-        /// The plan's.
-        expected: String,
+    InvalidCases {
+        /// The first, by id.
+        first: Box<InvalidCase>,
+        /// How many more.
+        more: usize,
     },
     /// The table cannot be written.
     #[error(transparent)]
@@ -40,69 +37,38 @@ pub enum MergeError {
 }
 
 /// Joins every case folder of the sweep folder `dir` into `sweep.csv` and `sweep.json`, and (with
-/// `plots`) the figure `sweep.png`/`.svg`; returns the table and the paths written.
+/// `plots`) the figure `sweep.png`/`.svg`; returns the table and the paths written. Every case
+/// folder is checked against the plan and its own `summary.json` first ([`check_case`]).
 ///
 /// # Errors
-/// `dir` is not a sweep folder; a case folder is not one of its cases or belongs to another
-/// sweep file; a file cannot be written.
+/// `dir` is not a sweep folder or its `plan.json` is not a valid plan; `plan.json`, `cases/` or
+/// a case folder is a link; `cases/` holds something that is not one of its cases; a case folder
+/// is not a finished case of this sweep (another sweep file's, say); a file cannot be written.
 pub fn merge(dir: &Path, plots: bool) -> Result<(Merged, Vec<PathBuf>), MergeError> {
-    let plan = read_plan(dir).map_err(|e| MergeError::NotASweep {
-        path: dir.to_path_buf(),
-        reason: match e {
-            PlanError::Missing => format!(
-                "no {PLAN}: not the output folder of `mj_ilc sweep run` (expected {PLAN} and {CASES}/)"
-            ),
-            PlanError::Bad(reason) => reason,
-        },
+    let plan = read_plan(dir)?.ok_or_else(|| FolderError::NoPlan {
+        dir: dir.to_path_buf(),
     })?;
+    let ids = case_folders(dir, &plan)?;
     let cases_dir = dir.join(CASES);
-    let mut found: Vec<Option<CaseRecord>> = vec![None; plan.cases];
-    let entries = std::fs::read_dir(&cases_dir).map_err(|e| MergeError::NotASweep {
-        path: cases_dir.clone(),
-        reason: format!("cannot read the case folders: {e}"),
-    })?;
-    for entry in entries {
-        let entry = entry.map_err(|e| MergeError::NotASweep {
-            path: cases_dir.clone(),
-            reason: format!("cannot read the case folders: {e}"),
-        })?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') {
-            continue; // a staging folder of a case still running, or killed
-        }
-        let path = entry.path();
-        let id = name
-            .parse::<usize>()
-            .ok()
-            .filter(|&id| id < plan.cases && id.to_string() == name)
-            .ok_or_else(|| MergeError::NotASweep {
-                path: path.clone(),
-                reason: format!(
-                    "not a case of this sweep (expected folders named by the ids 0 to {})",
-                    plan.cases.saturating_sub(1)
-                ),
-            })?;
-        let record = read_case(&path).map_err(|e| MergeError::NotASweep {
-            path: path.clone(),
-            reason: e.to_string(),
-        })?;
-        if record.sweep_sha256 != plan.sweep_sha256 {
-            return Err(MergeError::OtherSweep {
-                path: path.join(CASE),
-                found: record.sweep_sha256,
-                expected: plan.sweep_sha256,
-            });
-        }
-        if record.id != id {
-            return Err(MergeError::NotASweep {
-                path: path.join(CASE),
-                reason: format!("records case {} in the folder of case {id}", record.id),
-            });
-        }
-        found[id] = Some(record);
+    let checked: Vec<Result<CaseRecord, InvalidCase>> = ids
+        .par_iter()
+        .map(|&id| check_case(&cases_dir.join(id.to_string()), &plan, id))
+        .collect();
+    let (rows, invalid): (Vec<_>, Vec<_>) = checked.into_iter().partition(Result::is_ok);
+    if let Some(Err(first)) = invalid.into_iter().next() {
+        let more = ids.len() - rows.len() - 1;
+        return Err(MergeError::InvalidCases {
+            first: Box::new(first),
+            more,
+        });
     }
-    let missing = (0..plan.cases).filter(|&i| found[i].is_none()).collect();
-    let rows: Vec<CaseRecord> = found.into_iter().flatten().collect();
+    let rows: Vec<CaseRecord> = rows.into_iter().flatten().collect();
+    // Sized by the plan only now that its number of cases is known to be in range.
+    let mut done = vec![false; plan.cases];
+    for r in &rows {
+        done[r.id] = true;
+    }
+    let missing = (0..plan.cases).filter(|&i| !done[i]).collect();
     let ids_with = |f: fn(CaseStatus) -> bool| {
         rows.iter()
             .filter(|r| f(r.status))

@@ -33,9 +33,11 @@
 //! ```text
 //! DIR/plan.json           the sweep: its file, SHA-256, axes and every case's values
 //! DIR/cases/<id>/         one folder per finished case, put in place whole (renamed from a
-//!   case.json             staging folder DIR/cases/.<id>.*), so a case folder that exists is
-//!   summary.json          complete: the run's summary (and with --plots its figures, traces
-//!                         and index.html); case.json is the case's row of the table
+//!   case.json             staging folder DIR/cases/.<id>.staging.<pid>.*), so a case folder
+//!   summary.json          that exists is complete: the run's summary (and with --plots its
+//!                         figures, traces and index.html); case.json is the case's row
+//! DIR/replaced/<id>.*/    a case folder that failed the check, moved aside when its case ran
+//!                         again
 //! DIR/sweep.csv           written by merge: one row per case
 //! DIR/sweep.json          the same rows, with the missing and failed cases
 //! DIR/sweep.png / .svg    final RMS error against the first axis
@@ -45,21 +47,31 @@
 //! shares of the cases into it at once; every file is written under a unique temporary name and
 //! renamed into place.
 //!
+//! The folder holds only what `mj_ilc` writes there, and every case folder is checked before it
+//! counts as done ([`folder`], [`case_check`]).
+//!
 //! The parts, one file each: [`spec`] (the file and its cases), [`partition`] (one task's
 //! share), [`models`] (the plants, loaded once), [`runner`] (a case run into its folder),
-//! [`record`] (`plan.json`, `case.json`), [`mod@merge`] and [`figure`] (the table and its figure).
+//! [`staging`] (its staging folder), [`record`] (`plan.json`, `case.json`), [`folder`] (what the
+//! folder may hold, reading the plan), [`case_check`] (a case folder against the plan and its
+//! summary), [`mod@merge`] and [`figure`] (the table and its figure).
 
+pub mod case_check;
 pub mod figure;
+pub mod folder;
 pub mod merge;
 pub mod models;
 pub mod partition;
 pub mod record;
 pub mod runner;
 pub mod spec;
+pub mod staging;
 
+pub use case_check::{CaseProblem, InvalidCase};
+pub use folder::{FolderError, MAX_PLAN_BYTES};
 pub use merge::{merge, MergeError, RESULT_COLUMNS};
 pub use models::{run_case, CaseError, Models};
 pub use partition::{Partition, PartitionError};
 pub use record::{cell, CaseRecord, CaseStatus, Merged, Plan, SCHEMA_VERSION};
-pub use runner::{CaseStage, SweepDir};
+pub use runner::{CaseStage, CaseState, SweepDir, REPLACED};
 pub use spec::{Axis, Case, Sweep, SweepError, MAX_CASES, MAX_SWEEP_BYTES, SEEDS};

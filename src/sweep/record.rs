@@ -3,10 +3,10 @@
 
 use std::path::PathBuf;
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::{Map, Value};
 
-use super::spec::{Case, Sweep};
+use super::spec::{Case, Sweep, MAX_CASES};
 use crate::experiment::Status;
 use crate::studies::checked_run::CheckedRun;
 
@@ -19,6 +19,11 @@ pub(super) const PLAN: &str = "plan.json";
 pub(super) const CASES: &str = "cases";
 /// A case's record's file name.
 pub(super) const CASE: &str = "case.json";
+/// A case's run summary's file name.
+pub(super) const SUMMARY: &str = "summary.json";
+
+/// Most value columns a plan may have: far more than the key paths a scenario has.
+pub(super) const MAX_COLUMNS: usize = 1000;
 
 /// `plan.json`: what the folder's cases belong to.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,9 +38,57 @@ pub struct Plan {
     /// The number of cases N (ids 0..N−1).
     pub cases: usize,
     /// Every key path a case sets, in table order.
+    #[serde(deserialize_with = "at_most_max_columns")]
     pub columns: Vec<String>,
     /// Each case's values, by id.
+    #[serde(deserialize_with = "at_most_max_cases")]
     pub case_values: Vec<Map<String, Value>>,
+}
+
+/// A list of at most `max` elements: a longer one is refused while it is read, before it is
+/// held in memory.
+fn at_most<'de, D, T>(d: D, max: usize, what: &'static str) -> Result<Vec<T>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    struct Bounded<T> {
+        max: usize,
+        what: &'static str,
+        element: std::marker::PhantomData<T>,
+    }
+    impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for Bounded<T> {
+        type Value = Vec<T>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "a list of at most {} {}", self.max, self.what)
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+            let mut out = Vec::new();
+            while let Some(element) = seq.next_element()? {
+                if out.len() == self.max {
+                    return Err(serde::de::Error::custom(format!(
+                        "more than {} {}: expected at most {}",
+                        self.max, self.what, self.max
+                    )));
+                }
+                out.push(element);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_seq(Bounded {
+        max,
+        what,
+        element: std::marker::PhantomData,
+    })
+}
+
+fn at_most_max_cases<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Map<String, Value>>, D::Error> {
+    at_most(d, MAX_CASES, "cases")
+}
+
+fn at_most_max_columns<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
+    at_most(d, MAX_COLUMNS, "columns")
 }
 
 impl Plan {
@@ -49,6 +102,16 @@ impl Plan {
             columns: sweep.columns.clone(),
             case_values: sweep.cases.iter().map(|c| c.values.clone()).collect(),
         }
+    }
+
+    /// Whether `self` is `other` but perhaps for the path the sweep file was given by (tasks may
+    /// name the same file differently).
+    pub(super) fn same_cases(&self, other: &Plan) -> bool {
+        self.schema_version == other.schema_version
+            && self.sweep_sha256 == other.sweep_sha256
+            && self.cases == other.cases
+            && self.columns == other.columns
+            && self.case_values == other.case_values
     }
 }
 

@@ -26,6 +26,7 @@ mod robustness;
 mod run;
 mod scenario_args;
 mod sweep;
+mod sweep_merge;
 mod sweep_share;
 
 pub use scenario_args::{

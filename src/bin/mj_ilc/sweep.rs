@@ -7,10 +7,13 @@ use clap::{Args, Subcommand};
 use rayon::prelude::*;
 
 use mj_ilc::report::OutputError;
-use mj_ilc::sweep::{self as layout, CaseStatus, MergeError, Models, Partition, Sweep, SweepDir};
+use mj_ilc::sweep::{
+    self as layout, CaseState, CaseStatus, FolderError, Models, Partition, Sweep, SweepDir,
+};
 
 use crate::progress::Progress;
-use crate::sweep_share::{partition, ranges};
+use crate::sweep_merge::merge;
+use crate::sweep_share::partition;
 use crate::Failure;
 
 #[derive(Debug, Args)]
@@ -95,23 +98,40 @@ fn plan(path: &Path, json: bool) -> Result<(), Failure> {
 }
 
 /// An output folder that cannot be used is bad input; a failed write is not.
-fn output_failure(e: OutputError) -> Failure {
+pub fn output_failure(e: OutputError) -> Failure {
     match e {
         OutputError::Folder { .. } | OutputError::NotAResultSet { .. } => Failure::input(e),
         other => Failure::output(other),
     }
 }
 
+/// A sweep folder that cannot be used is bad input; a failed write is not.
+pub fn folder_failure(e: FolderError) -> Failure {
+    match e {
+        FolderError::Output(o) => output_failure(o),
+        other => Failure::input(other),
+    }
+}
+
 fn run(args: &RunArgs) -> Result<(), Failure> {
     let sweep = Sweep::from_file(&args.sweep).map_err(Failure::input)?;
     let partition = partition(args)?;
-    let dir = SweepDir::open(&args.out, &sweep).map_err(output_failure)?;
+    let dir = SweepDir::open(&args.out, &sweep).map_err(folder_failure)?;
     let owned: Vec<_> = sweep.owned(partition).collect();
-    let todo: Vec<_> = owned
-        .iter()
-        .filter(|c| !dir.is_done(c.id))
-        .copied()
-        .collect();
+    let states: Vec<CaseState> = owned.par_iter().map(|c| dir.case_state(c.id)).collect();
+    let mut todo = Vec::new();
+    for (case, state) in owned.iter().zip(states) {
+        match state {
+            CaseState::Done(_) => continue,
+            CaseState::Missing => {}
+            CaseState::Invalid(e) => errln!(
+                "note: {e}: case {} runs again, and its folder is then moved to {}",
+                case.id,
+                args.out.join(layout::REPLACED).display()
+            ),
+        }
+        todo.push(*case);
+    }
     let share = if partition == Partition::ALL {
         String::new()
     } else {
@@ -182,56 +202,4 @@ fn run(args: &RunArgs) -> Result<(), Failure> {
 /// `n` cases, in words.
 fn cases(n: usize) -> String {
     format!("{n} case{}", if n == 1 { "" } else { "s" })
-}
-
-fn merge(dir: &Path, plots: bool) -> Result<(), Failure> {
-    let (merged, written) = layout::merge(dir, plots).map_err(|e| match e {
-        MergeError::Output(o) => Failure::output(o),
-        other => Failure::input(other),
-    })?;
-    outln!(
-        "{} of {} cases merged into {}",
-        merged.rows.len(),
-        merged.cases,
-        written
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    if !merged.failed.is_empty() {
-        outln!(
-            "failed ({}): {}",
-            merged.failed.len(),
-            ranges(&merged.failed)
-        );
-        for r in merged
-            .rows
-            .iter()
-            .filter(|r| r.status == CaseStatus::Failed)
-        {
-            outln!("  case {}: {}", r.id, r.error.as_deref().unwrap_or(""));
-        }
-    }
-    if !merged.diverged.is_empty() {
-        outln!(
-            "diverged or diverging ({}): {}",
-            merged.diverged.len(),
-            ranges(&merged.diverged)
-        );
-    }
-    if merged.missing.is_empty() {
-        Ok(())
-    } else {
-        Err(Failure {
-            code: 5,
-            message: format!(
-                "{} of {} cases are missing (not run yet, still running, or killed): {}; run \
-                 `mj_ilc sweep run` again to finish them",
-                merged.missing.len(),
-                merged.cases,
-                ranges(&merged.missing)
-            ),
-        })
-    }
 }
