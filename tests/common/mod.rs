@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod slurm;
+pub mod sweep_dir;
 
 use std::fs;
 use std::os::unix::fs::PermissionsExt;
