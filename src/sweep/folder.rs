@@ -3,10 +3,12 @@
 //!
 //! A sweep folder holds what `mj_ilc` writes there and nothing it would have to guess about:
 //! `plan.json` is a regular file, `cases/` a folder, and every entry of `cases/` is a case folder
-//! named by an id of the plan or one of `mj_ilc`'s own staging folders ([`STAGING_MARK`]). A
+//! named by an id of the plan or one of `mj_ilc`'s own staging folders (`.<id>.staging.*`). A
 //! symbolic link in any of these places, or any other entry in `cases/`, is refused with its path
 //! (exit 2): nothing is followed out of the folder, and nothing of the user's is removed or
-//! taken for a case. Entries beside `plan.json` and `cases/` are neither read nor touched.
+//! taken for a case. Other entries beside `plan.json`, `cases/` and `replaced/` are neither read
+//! nor touched, but for the table and figure `sweep merge` writes (`sweep.csv`, `.json`, `.png`,
+//! `.svg`).
 
 use std::fs::FileType;
 use std::os::unix::fs::FileTypeExt as _;

@@ -38,7 +38,7 @@ pub enum MergeError {
 
 /// Joins every case folder of the sweep folder `dir` into `sweep.csv` and `sweep.json`, and (with
 /// `plots`) the figure `sweep.png`/`.svg`; returns the table and the paths written. Every case
-/// folder is checked against the plan and its own `summary.json` first ([`check_case`]).
+/// folder is checked against the plan and its own `summary.json` first (see [`super::case_check`]).
 ///
 /// # Errors
 /// `dir` is not a sweep folder or its `plan.json` is not a valid plan; `plan.json`, `cases/` or

@@ -2,7 +2,7 @@
 //! whole, and which of them a later task may remove.
 //!
 //! A staging folder is `cases/.<id>.staging.<pid>.<random>`, and while it is written it holds a
-//! marker file, [`MARKER`], on which its writer holds an exclusive `flock`. The kernel releases
+//! marker file, `.mj_ilc-staging`, on which its writer holds an exclusive `flock`. The kernel releases
 //! the lock when the writer dies, however it dies, so a task that starts case `id` removes exactly
 //! the staging folders of `id` whose writers are gone: those named so that hold the marker
 //! unlocked, and empty ones (a writer killed before it made its marker). Nothing else is removed:
