@@ -226,8 +226,9 @@ fn nominal_model_with_other_joints_is_refused() {
         models("arms/planar3.xml").display()
     );
     let err = assert_refused(dir.path(), &text);
+    // The first joint that differs, not both lists (a 12-joint list would fill the screen).
     assert!(
-        err.contains("[hinge, hinge, slide]") && err.contains("[hinge, hinge, hinge]"),
+        err.contains("joint 3 is slide here and hinge in the plant"),
         "{err}"
     );
 }

@@ -226,6 +226,8 @@ pub enum ChainError {
         joint: usize,
         /// What its parent moves with: `the world` or `bodies[k] ("name")`.
         moves_with: String,
+        /// That body's index k (`None` for the world).
+        moves_with_body: Option<usize>,
         /// joint − 1.
         previous: usize,
     },
@@ -297,6 +299,7 @@ impl ChainDescription {
                             None => "the world".into(),
                             Some(k) => format!("bodies[{k}] ({:?})", self.bodies[k].name),
                         },
+                        moves_with_body: parent_moves_with,
                         previous: joint.saturating_sub(1),
                     });
                 }

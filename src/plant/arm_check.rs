@@ -40,7 +40,10 @@ pub enum ArmError {
         actuator: String,
     },
     /// Actuator j does not drive joint j.
-    #[error("actuator '{actuator}' drives joint {joint} but must drive joint {expected}")]
+    #[error(
+        "actuator {expected} '{actuator}' drives joint {joint} but must drive joint {expected}: \
+         actuator k drives joint k (MuJoCo's ids, from 0)"
+    )]
     WrongJoint {
         /// Its name.
         actuator: String,
@@ -104,6 +107,12 @@ pub fn check_arm_model(model: &Model) -> Result<ChainDescription, ArmError> {
             nv: model.nv(),
         });
     }
+    // The chain first: a branched arm is refused for its branch, not for the order of the
+    // actuators a branch puts out of step.
+    let chain = super::chain_loader::chain_description(model);
+    if let Err(branch @ super::chain_loader::NotASerialChain::Branch { .. }) = chain {
+        return Err(branch.into());
+    }
     let acts = model.actuators();
     if acts.len() != n {
         return Err(ArmError::ActuatorCount {
@@ -140,7 +149,7 @@ pub fn check_arm_model(model: &Model) -> Result<ChainDescription, ArmError> {
             }
         }
     }
-    Ok(super::chain_loader::chain_description(model)?)
+    Ok(chain?)
 }
 
 /// Why a plant model could not be used.

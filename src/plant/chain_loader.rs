@@ -76,15 +76,15 @@ pub enum NotASerialChain {
     /// The joints form a tree: two jointed bodies hang off the same moving body (or both off the
     /// world).
     #[error(
-        "body {body} {name:?} has a joint but hangs off {moves_with} rather than off the body of \
-         the previous joint: the joints form a branch, expected a single chain"
+        "body {name:?} (MuJoCo body {body}) has a joint but moves with {moves_with} rather than \
+         with the body of the previous joint: the joints form a branch, expected a single chain"
     )]
     Branch {
         /// MuJoCo body id.
         body: usize,
         /// Its name.
         name: String,
-        /// What its parent moves with (the description's wording, `bodies[k]` = body k + 1).
+        /// What its parent moves with: `the world`, or `body "name" (MuJoCo body k)`.
         moves_with: String,
     },
     /// The copied numbers do not make a valid description (only for unusual models, e.g. a
@@ -232,12 +232,15 @@ pub fn chain_description(model: &Model) -> Result<ChainDescription, NotASerialCh
         Err(ChainError::Branch {
             body,
             name,
-            moves_with,
+            moves_with_body,
             ..
         }) => Err(NotASerialChain::Branch {
             body: body + 1,
             name,
-            moves_with,
+            // Numbered as MuJoCo numbers bodies (the world is 0), as the body itself is.
+            moves_with: moves_with_body.map_or("the world".into(), |k| {
+                format!("body {:?} (MuJoCo body {})", desc.bodies[k].name, k + 1)
+            }),
         }),
         Err(source) => Err(NotASerialChain::Invalid { source }),
     }

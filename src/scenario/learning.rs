@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 use super::per_joint::PerJoint;
 use crate::control::AntiWindup;
 
-/// The name of a law, without its parameters: what a flag (`--law`) or a table names. Its names
+/// The name of a law, without its parameters: what a flag (`--law`) or a table names; each is
+/// [`Law`]'s variant of the same name (its docs are plain text: `--help` shows them). Its names
 /// (`paper`, `inverse_model`, ...) are serde's, and the same for flags (`clap::ValueEnum`, with
 /// the `cli` feature) and text ([`LawName::as_str`], checked against serde's by a test).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -18,17 +19,17 @@ use crate::control::AntiWindup;
 #[serde(rename_all = "snake_case")]
 #[cfg_attr(feature = "cli", value(rename_all = "snake_case"))]
 pub enum LawName {
-    /// [`Law::Paper`].
+    /// Law (16) with law (17), the paper's.
     Paper,
-    /// [`Law::InverseModel`].
+    /// Law (16) with d̂ updated through the nominal model's inverse (γ, `--gamma`).
     InverseModel,
-    /// [`Law::FeedbackOnly`].
+    /// Law (16) with d̂ = 0 and no learning (a baseline).
     FeedbackOnly,
-    /// [`Law::ComputedTorque`].
+    /// Law (16) with d̂ the nominal gravity and no learning (a baseline).
     ComputedTorque,
-    /// [`Law::Arimoto`].
+    /// Arimoto's PD-type ILC on a model-free PD loop (a baseline).
     Arimoto,
-    /// [`Law::NormOptimal`].
+    /// Law (16) with the norm-optimal update (weights in learning.norm_optimal).
     NormOptimal,
 }
 

@@ -184,7 +184,7 @@ fn check_joints(
     Err(NominalError::Mismatch {
         path: path.to_path_buf(),
         what: format!(
-            "has {} joint(s), the plant {}; joint {} is {} here and {} in the plant: expected the \
+            "has {} joint(s), the plant has {}; joint {} is {} here and {} in the plant: expected the \
              plant's joints, in order",
             nominal.len(),
             plant.len(),

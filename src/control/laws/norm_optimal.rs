@@ -86,13 +86,19 @@ pub enum NormOptimalError {
         /// The weights' lengths, in that order.
         lengths: [usize; 4],
     },
-    /// Some R + BᵀSB of the solve is not positive definite (possible only with r = s = 0).
+    /// Some R + BᵀSB of the solve is not positive definite in floating point: r (and s) zero,
+    /// or so small beside q that they vanish in the sum.
     #[error(
-        "the norm-optimal solve is singular: some R + BᵀSB is not positive definite \
-             (learning.norm_optimal.r = 0 on a joint whose input does not reach its error \
-             within a step, or a loop linearised about a state far from the reference)"
+        "the norm-optimal solve is singular: some R + BᵀSB is not positive definite; the \
+         smallest r/q over the joints is {r_over_q_} (learning.norm_optimal.r, q): r = 0, or an r \
+         too small beside q to count, on a joint whose input does not reach its error within a \
+         step, or a loop linearised about a state far from the reference",
+        r_over_q_ = crate::format::number(*.r_over_q)
     )]
-    Singular,
+    Singular {
+        /// min over joints of r_j / q_j.
+        r_over_q: f64,
+    },
 }
 
 /// The norm-optimal law. It owns what it needs to linearise the nominal loop: law (16)'s form
@@ -230,7 +236,15 @@ impl NormOptimalLaw {
             r: &self.weights.r,
             s: &self.s_now,
         };
-        let delta = minimise(&system, &output, cost, &e).ok_or(NormOptimalError::Singular)?;
+        let r_over_q = self
+            .weights
+            .r
+            .iter()
+            .zip(&self.weights.q)
+            .map(|(r, q)| r / q)
+            .fold(f64::INFINITY, f64::min);
+        let delta =
+            minimise(&system, &output, cost, &e).ok_or(NormOptimalError::Singular { r_over_q })?;
         Ok(Solved {
             delta,
             report: SolveReport {
