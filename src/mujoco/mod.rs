@@ -9,6 +9,7 @@
 mod data;
 mod ffi;
 mod hooks;
+pub mod mjcf_limits;
 mod model;
 #[cfg(feature = "render")]
 pub mod render;
@@ -57,6 +58,17 @@ pub enum MujocoError {
         /// MuJoCo's message, from its error buffer.
         message: String,
     },
+    /// The document asks MuJoCo's compiler for more than this tool lets it take (see
+    /// `mjcf_limits`), or names an include or asset that is not a regular file.
+    #[error("{path}: {}{what}", in_file(path, file))]
+    Refused {
+        /// The model as given.
+        path: PathBuf,
+        /// The file that holds the element: the model or a file it includes.
+        file: PathBuf,
+        /// What was asked for and what is allowed.
+        what: String,
+    },
     /// The path cannot be passed to C (it holds a NUL byte).
     #[error("{path}: the path contains a NUL byte")]
     BadPath {
@@ -79,6 +91,15 @@ pub enum MujocoError {
     /// A state that MuJoCo stopped in ([`MujocoError::Engine`]) was used again before a reset.
     #[error("the MuJoCo state was used after MuJoCo stopped in it, without a reset")]
     Spoiled,
+}
+
+/// `in FILE: ` when the refused element is in an included file, else nothing.
+fn in_file(path: &std::path::Path, file: &std::path::Path) -> String {
+    if path == file {
+        String::new()
+    } else {
+        format!("in {}: ", file.display())
+    }
 }
 
 /// The `len` values MuJoCo allocated at `ptr`, as a slice; empty when `len` is 0, where MuJoCo

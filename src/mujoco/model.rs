@@ -121,6 +121,11 @@ impl Model {
                 source,
             });
         }
+        super::mjcf_limits::check_file(path).map_err(|r| MujocoError::Refused {
+            path: path.to_path_buf(),
+            file: r.file,
+            what: r.what,
+        })?;
         let c_path = CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| {
             MujocoError::BadPath {
                 path: path.to_path_buf(),
@@ -138,6 +143,11 @@ impl Model {
     pub fn from_xml_str(name: &str, xml: &str) -> Result<Self, MujocoError> {
         let path = PathBuf::from(name);
         let c_name = CString::new(name).map_err(|_| MujocoError::BadPath { path: path.clone() })?;
+        super::mjcf_limits::check_text(&path, xml).map_err(|r| MujocoError::Refused {
+            path: path.clone(),
+            file: r.file,
+            what: r.what,
+        })?;
         let len = c_int::try_from(xml.len()).map_err(|_| MujocoError::Compile {
             path: path.clone(),
             message: "document too large".into(),
