@@ -104,7 +104,10 @@ impl Model {
         // not found and would compile a huge one for minutes.
         if let Err(source) = std::fs::metadata(path).and_then(|m| {
             if !m.is_file() {
-                Err(std::io::Error::other("not a regular file"))
+                Err(std::io::Error::other(format!(
+                    "{}, not a regular file",
+                    crate::files::kind_of(m.file_type())
+                )))
             } else if m.len() > MAX_MODEL_BYTES {
                 Err(std::io::Error::other(format!(
                     "{} MiB, larger than the {} MiB a model file may be (MuJoCo's compile time \
