@@ -221,7 +221,7 @@ fn every_count_like_flag_is_bounded_in_every_subcommand() {
 /// The kinds of path every file input is tried with, made in `dir`: (name, what it is).
 fn bad_paths(dir: &Path) -> Vec<PathBuf> {
     let p = |name: &str| dir.join(name);
-    rustix::fs::mkfifoat(rustix::fs::CWD, &p("fifo"), rustix::fs::Mode::RUSR).unwrap();
+    rustix::fs::mkfifoat(rustix::fs::CWD, p("fifo"), rustix::fs::Mode::RUSR).unwrap();
     std::os::unix::fs::symlink("/dev/zero", p("zero")).unwrap();
     std::os::unix::fs::symlink(p("nowhere"), p("dangling")).unwrap();
     std::fs::create_dir(p("folder")).unwrap();
