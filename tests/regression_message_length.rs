@@ -52,7 +52,7 @@ fn n14_a_long_chain_is_refused_in_one_short_line() {
     assert!(err.len() < 1000, "{} bytes", err.len());
     assert_eq!(err.lines().count(), 1);
     assert!(
-        err.contains("50000 joint(s), the plant 2") && err.contains("joint 3"),
+        err.contains("50000 joint(s), the plant has 2") && err.contains("joint 3"),
         "{err}"
     );
 }

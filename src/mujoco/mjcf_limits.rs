@@ -11,7 +11,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::model::MAX_MODEL_BYTES;
+/// Largest model file loaded, bytes (a model and the files it includes, together).
+pub const MAX_MODEL_BYTES: u64 = 16 << 20;
 
 /// Most elements a model (its document and what it includes) may hold: compile time grows with
 /// their square, to about 2 s at this bound.
@@ -153,7 +154,9 @@ impl Scan {
             let line = || doc.text_pos_at(node.range().start).row;
             match node.tag_name().name() {
                 "size" => {
-                    check_size(&node).map_err(|what| refuse(format!("line {}: {what}", line())))?
+                    if let Some(what) = size_refusal(&node) {
+                        return Err(refuse(format!("line {}: {what}", line())));
+                    }
                 }
                 "compiler" => {
                     let dir = |key: &str| node.attribute(key).map(str::to_string);
@@ -233,9 +236,9 @@ impl Scan {
     }
 }
 
-/// `<size>`'s allocating attributes are within [`SIZE_LIMITS`] (values that are not numbers are
-/// left to MuJoCo, which refuses them).
-fn check_size(node: &roxmltree::Node<'_, '_>) -> Result<(), String> {
+/// What of `<size>`'s allocating attributes is outside [`SIZE_LIMITS`], if any (values that are
+/// not numbers are left to MuJoCo, which refuses them).
+fn size_refusal(node: &roxmltree::Node<'_, '_>) -> Option<String> {
     for (key, limit) in SIZE_LIMITS {
         let Some(text) = node.attribute(key) else {
             continue;
@@ -244,14 +247,14 @@ fn check_size(node: &roxmltree::Node<'_, '_>) -> Result<(), String> {
             continue;
         };
         if value > limit as f64 {
-            return Err(format!(
+            return Some(format!(
                 "<size {key}=\"{}\">: more than the {limit} this tool lets MuJoCo allocate \
                  for it",
                 short(text)
             ));
         }
     }
-    Ok(())
+    None
 }
 
 /// A count as MuJoCo reads it: an integer (negative = automatic), and for `memory` an optional

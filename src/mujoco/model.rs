@@ -6,8 +6,7 @@ use std::ptr::NonNull;
 
 use super::{ffi, install_handlers, versions, MujocoError};
 
-/// Largest model file loaded, bytes.
-pub const MAX_MODEL_BYTES: u64 = 16 << 20;
+pub use super::mjcf_limits::MAX_MODEL_BYTES;
 
 /// Size of the buffer MuJoCo writes load errors and warnings into. MuJoCo's messages include the
 /// element, file and line; 1000 bytes holds them without truncation.
