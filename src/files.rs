@@ -12,10 +12,15 @@ use std::io::Read;
 use std::os::unix::fs::{FileTypeExt as _, OpenOptionsExt as _};
 use std::path::Path;
 
-/// What a path that is not a regular file is, in a few words.
+/// What a file type is, in a few words (`a folder`, `a FIFO (named pipe)`, ...); a link is
+/// named as one (for a type taken without following it).
 pub(crate) fn kind_of(t: std::fs::FileType) -> &'static str {
-    if t.is_dir() {
+    if t.is_symlink() {
+        "a symbolic link"
+    } else if t.is_dir() {
         "a folder"
+    } else if t.is_file() {
+        "a file"
     } else if t.is_fifo() {
         "a FIFO (named pipe)"
     } else if t.is_char_device() {
@@ -25,7 +30,7 @@ pub(crate) fn kind_of(t: std::fs::FileType) -> &'static str {
     } else if t.is_socket() {
         "a socket"
     } else {
-        "not a regular file"
+        "not a file or folder"
     }
 }
 

@@ -52,6 +52,18 @@ fn case(what: String, args: Vec<String>, names: &str, may_run: bool) -> Case {
     }
 }
 
+/// Runs every case and fails with the list of those that did not pass.
+fn assert_all_pass(cases: Vec<Case>) {
+    let n = cases.len();
+    let failures = run_all(cases);
+    assert!(
+        failures.is_empty(),
+        "{} of {n} cases failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
 /// Runs every case on two threads in a fresh folder each; returns the failures, one line each.
 fn run_all(cases: Vec<Case>) -> Vec<String> {
     let failures = Mutex::new(Vec::new());
@@ -110,6 +122,16 @@ fn check(c: &Case, limit: bool) -> Option<String> {
     }
 }
 
+/// Runs one short iteration into `dir/run` and returns the path of its first trace.
+fn short_run_trace(dir: &Path) -> String {
+    let o = common::mj_ilc(
+        dir,
+        &["--iterations", "1", "--duration", "0.05", "--out", "run"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    dir.join("run/trace_k1.csv").display().to_string()
+}
+
 fn strings(args: &[&str]) -> Vec<String> {
     args.iter().map(|a| a.to_string()).collect()
 }
@@ -119,13 +141,7 @@ fn every_count_like_flag_is_bounded_in_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
     common::write_tiny_sweep(dir.path());
     let sweep = dir.path().join("s.json").display().to_string();
-    let run = dir.path().join("run");
-    let o = common::mj_ilc(
-        dir.path(),
-        &["--iterations", "1", "--duration", "0.05", "--out", "run"],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
-    let trace = run.join("trace_k1.csv").display().to_string();
+    let trace = short_run_trace(dir.path());
 
     // (subcommand and fixed arguments, the flag, whether a value in range is worth running).
     let short = |sub: &[&str]| -> Vec<String> {
@@ -208,14 +224,7 @@ fn every_count_like_flag_is_bounded_in_every_subcommand() {
             ));
         }
     }
-    let n = cases.len();
-    let failures = run_all(cases);
-    assert!(
-        failures.is_empty(),
-        "{} of {n} cases failed:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert_all_pass(cases);
 }
 
 /// The kinds of path every file input is tried with, made in `dir`: (name, what it is).
@@ -245,13 +254,7 @@ fn every_file_input_is_a_bounded_regular_file_in_every_subcommand() {
     let kinds = dir.path().join("kinds");
     std::fs::create_dir(&kinds).unwrap();
     let paths = bad_paths(&kinds);
-    let run = dir.path().join("run");
-    let o = common::mj_ilc(
-        dir.path(),
-        &["--iterations", "1", "--duration", "0.05", "--out", "run"],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
-    let trace = run.join("trace_k1.csv").display().to_string();
+    let trace = short_run_trace(dir.path());
 
     let mut cases = Vec::new();
     for path in &paths {
@@ -313,12 +316,5 @@ fn every_file_input_is_a_bounded_regular_file_in_every_subcommand() {
             ));
         }
     }
-    let n = cases.len();
-    let failures = run_all(cases);
-    assert!(
-        failures.is_empty(),
-        "{} of {n} cases failed:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert_all_pass(cases);
 }

@@ -11,7 +11,6 @@
 //! `.svg`).
 
 use std::fs::FileType;
-use std::os::unix::fs::FileTypeExt as _;
 use std::path::{Path, PathBuf};
 
 use super::record::SCHEMA_VERSION;
@@ -151,21 +150,7 @@ pub(super) fn clip(text: &dyn std::fmt::Display) -> String {
 
 /// What a file type is, in a few words.
 pub(super) fn kind(t: FileType) -> &'static str {
-    if t.is_symlink() {
-        "a symbolic link"
-    } else if t.is_dir() {
-        "a folder"
-    } else if t.is_file() {
-        "a file"
-    } else if t.is_fifo() {
-        "a FIFO (named pipe)"
-    } else if t.is_char_device() || t.is_block_device() {
-        "a device"
-    } else if t.is_socket() {
-        "a socket"
-    } else {
-        "not a file or folder"
-    }
+    crate::files::kind_of(t)
 }
 
 /// The type of `path` itself (a link is not followed); `None` if nothing is there.
