@@ -431,10 +431,19 @@ fn a_frame_saved_as_png_reads_back() {
 
 /// Where libEGL offers no headless display (no EGL vendor, or no Mesa driver), making a renderer
 /// fails with a one-line `EglUnavailable` naming the packages, and the rest of MuJoCo still works.
-/// Run in a child process (this test binary, filtered to
-/// `without_a_gl_driver_the_child_reports_egl_unavailable`), because EGL is set up once per process.
+/// The checks run in a child process (this test binary, filtered to this test, with
+/// `MJ_ILC_RENDER_CHILD` set), because EGL is set up once per process.
 #[test]
 fn without_egl_the_renderer_says_so_in_one_line() {
+    if std::env::var_os("MJ_ILC_RENDER_CHILD").is_some() {
+        return without_a_gl_driver_the_child_reports_egl_unavailable();
+    }
+    // The harness names a test by its module path without the crate.
+    let path = module_path!();
+    let name = match path.split_once("::") {
+        Some((_, module)) => format!("{module}::without_egl_the_renderer_says_so_in_one_line"),
+        None => "without_egl_the_renderer_says_so_in_one_line".to_string(),
+    };
     let exe = std::env::current_exe().unwrap();
     for (var, value) in [
         // glvnd finds no vendor library: no platform, no device.
@@ -448,8 +457,7 @@ fn without_egl_the_renderer_says_so_in_one_line() {
         let out = std::process::Command::new(&exe)
             .args([
                 "--exact",
-                "without_a_gl_driver_the_child_reports_egl_unavailable",
-                "--ignored",
+                &name,
                 "--nocapture",
                 "--test-threads=1",
             ])
@@ -467,13 +475,9 @@ fn without_egl_the_renderer_says_so_in_one_line() {
     }
 }
 
-#[test]
-#[ignore = "run by without_egl_the_renderer_says_so_in_one_line in a process without EGL"]
+/// The child's part of [`without_egl_the_renderer_says_so_in_one_line`], in a process whose
+/// environment hides EGL's vendor library or Mesa's driver.
 fn without_a_gl_driver_the_child_reports_egl_unavailable() {
-    assert!(
-        std::env::var_os("MJ_ILC_RENDER_CHILD").is_some(),
-        "run only as a child of without_egl_the_renderer_says_so_in_one_line"
-    );
     let m = model("two_link.xml");
     let e = Renderer::new(Arc::clone(&m), WIDTH, HEIGHT).unwrap_err();
     let text = e.to_string();
