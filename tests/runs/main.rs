@@ -1,0 +1,15 @@
+//! The main job and what it writes: flags, bad input, the report, scenario files, result sets, torque limits, the d-hat check, any plant.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod any_plant;
+mod bad_input;
+mod cli;
+mod dhat;
+mod fuzz_inputs;
+mod paper_reproduction;
+mod report;
+mod result_sets;
+mod scenario_files;
+mod torque_limits;
