@@ -62,7 +62,7 @@ fn arm_scenarios_converge() {
 /// The controller against the MuJoCo UR5e and against the analytic RK4 plant whose physics are
 /// the rigid-body model copied from the same MJCF: both integrate the same ODE with the same
 /// tableau and held inputs, and the two dynamics agree to ~1e-14 relative per evaluation
-/// (tests/rigid_body_agreement.rs), so over 2 × 4001 samples of a stable loop the joint angles
+/// (tests/models/rigid_body_agreement.rs), so over 2 × 4001 samples of a stable loop the joint angles
 /// agree to rounding. Bound 1e-9 rad; measured below 1e-12 rad. A missing term or a wrong sign
 /// in either model moves them at the third digit.
 #[test]

@@ -148,7 +148,7 @@ fn the_check_schedule_changes_no_other_figure_of_the_run() {
 }
 
 /// A diverged iteration has no d̂ error (its trace stops early), even with the check at every
-/// iteration: η = 1000 completes a few iterations and then diverges (see `tests/bad_input.rs`).
+/// iteration: η = 1000 completes a few iterations and then diverges (see `tests/runs/bad_input.rs`).
 #[test]
 fn a_diverged_iteration_has_no_dhat_error() {
     let scenario = ValidScenario::default()
