@@ -172,6 +172,10 @@ pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure>
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A command line checked and nothing run (the book's test checks every command it quotes).
+    if std::env::var_os("MJ_ILC_PARSE_ONLY").is_some_and(|v| v == "1") {
+        return ExitCode::SUCCESS;
+    }
     let pool = match thread_pool(None) {
         Ok(pool) => pool,
         Err(f) => {

@@ -1,0 +1,208 @@
+//! The commands the README and the book (`docs/`) quote are the tool's real commands.
+//!
+//! Every line of a ```sh block that runs `mj_ilc` (or `cargo run --release --bin mj_ilc -- …`,
+//! taken as the same binary) is collected. The fast tier checks that each names a subcommand and
+//! flags the binary accepts (clap refuses an unknown one with exit 2 before anything runs, which
+//! `--help` appended after the arguments would hide, so the check runs the parser on the words as
+//! written with the binary's argument check only: see `parses`). The long tier runs every block
+//! of each file in order, in one folder holding the repository's `models/`, and requires each
+//! command to exit 0. The README's install and test commands are `.ci/run`'s own steps; the
+//! cluster scripts (```bash blocks) are run by `tests/sweeping/sweep_engines.rs`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A quoted command: where it is, and its words after `mj_ilc`.
+#[derive(Debug)]
+struct Quoted {
+    file: PathBuf,
+    line: usize,
+    text: String,
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// README.md and every Markdown file under docs/, sorted.
+fn markdown_files() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                out.push(p);
+            }
+        }
+    }
+    let mut files = vec![root().join("README.md")];
+    walk(&root().join("docs"), &mut files);
+    files.sort();
+    files
+}
+
+/// The `mj_ilc` commands of the ```sh blocks of `file`, in order, with comments removed and
+/// `cargo run --release --bin mj_ilc --` written as `mj_ilc`.
+fn quoted_commands(file: &Path) -> Vec<Quoted> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut out = Vec::new();
+    let mut in_sh = false;
+    let mut in_block = false;
+    for (i, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start();
+        if let Some(lang) = trimmed.strip_prefix("```") {
+            if in_block {
+                in_block = false;
+                in_sh = false;
+            } else {
+                in_block = true;
+                in_sh = matches!(lang.trim(), "sh" | "shell" | "console");
+            }
+            continue;
+        }
+        if !in_sh {
+            continue;
+        }
+        let command = trimmed.trim_start_matches("$ ");
+        // A comment starts at " #" (none of the commands quotes a '#').
+        let command = command.split(" #").next().unwrap().trim();
+        let command = match command.strip_prefix("cargo run --release --bin mj_ilc") {
+            Some(rest) => format!("mj_ilc{}", rest.trim_start().trim_start_matches("--")),
+            None => command.to_string(),
+        };
+        if command == "mj_ilc" || command.starts_with("mj_ilc ") {
+            out.push(Quoted {
+                file: file.to_path_buf(),
+                line: i + 1,
+                text: command.split_whitespace().collect::<Vec<_>>().join(" "),
+            });
+        }
+    }
+    out
+}
+
+fn all_quoted() -> Vec<Quoted> {
+    markdown_files()
+        .iter()
+        .flat_map(|f| quoted_commands(f))
+        .collect()
+}
+
+/// The words of `text` after `mj_ilc`, with shell globs expanded against the repository (the
+/// commands quote no quotes or variables; a test below checks that).
+fn words(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for w in text.split_whitespace().skip(1) {
+        if w.contains('*') {
+            let (dir, pattern) = w.rsplit_once('/').unwrap_or((".", w));
+            let (prefix, suffix) = pattern.split_once('*').unwrap();
+            let mut hits: Vec<String> = std::fs::read_dir(root().join(dir))
+                .unwrap()
+                .flatten()
+                .map(|e| e.file_name().to_string_lossy().to_string())
+                .filter(|n| n.starts_with(prefix) && n.ends_with(suffix))
+                .map(|n| format!("{dir}/{n}"))
+                .collect();
+            hits.sort();
+            assert!(!hits.is_empty(), "{w} matches nothing");
+            out.extend(hits);
+        } else {
+            out.push(w.to_string());
+        }
+    }
+    out
+}
+
+/// Whether the binary's parser accepts `args`: `MJ_ILC_PARSE_ONLY=1` makes it stop after parsing
+/// the flags (exit 0), before reading any file.
+fn parses(args: &[String]) -> Result<(), String> {
+    let o = Command::new(env!("CARGO_BIN_EXE_mj_ilc"))
+        .args(args)
+        .env("MJ_ILC_PARSE_ONLY", "1")
+        .current_dir(root())
+        .output()
+        .unwrap();
+    if o.status.success() {
+        Ok(())
+    } else {
+        Err(String::from_utf8_lossy(&o.stderr).to_string())
+    }
+}
+
+#[test]
+fn the_book_quotes_commands() {
+    let quoted = all_quoted();
+    assert!(quoted.len() >= 10, "found only {quoted:?}");
+    for q in &quoted {
+        assert!(
+            !q.text
+                .contains(['"', '\'', '$', '`', '|', ';', '&', '<', '>']),
+            "{}:{}: a quoted command this test cannot run word by word: {}",
+            q.file.display(),
+            q.line,
+            q.text
+        );
+    }
+}
+
+#[test]
+fn every_quoted_command_is_one_the_binary_accepts() {
+    let mut bad = Vec::new();
+    for q in all_quoted() {
+        if let Err(e) = parses(&words(&q.text)) {
+            bad.push(format!(
+                "{}:{}: {}\n  {e}",
+                q.file.display(),
+                q.line,
+                q.text
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The long tier: every quoted command, run in order per file in a folder holding `models/`.
+#[test]
+#[ignore = "long: runs every command the book quotes (minutes); .ci/run runs it"]
+fn every_quoted_command_runs() {
+    let mut failed = Vec::new();
+    for file in markdown_files() {
+        let quoted = quoted_commands(&file);
+        if quoted.is_empty() {
+            continue;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        std::os::unix::fs::symlink(root().join("models"), dir.path().join("models")).unwrap();
+        for q in quoted {
+            let started = std::time::Instant::now();
+            let o = Command::new(env!("CARGO_BIN_EXE_mj_ilc"))
+                .args(words(&q.text))
+                .current_dir(dir.path())
+                .output()
+                .unwrap();
+            eprintln!(
+                "{}:{}: {} -> {:?} in {:.1} s",
+                q.file.display(),
+                q.line,
+                q.text,
+                o.status.code(),
+                started.elapsed().as_secs_f64()
+            );
+            if !o.status.success() {
+                failed.push(format!(
+                    "{}:{}: {}: {:?}\n{}",
+                    q.file.display(),
+                    q.line,
+                    q.text,
+                    o.status.code(),
+                    String::from_utf8_lossy(&o.stderr)
+                ));
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
