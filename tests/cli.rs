@@ -236,7 +236,7 @@ fn conditions_reports_both_columns_as_json() {
 }
 
 /// `eta-limit` brackets the largest bounded η by bisection. Over 20 iterations (the long-horizon
-/// search of the README takes minutes) η = 1 is bounded and η = 2000 is not; the bracket must
+/// search of docs/findings.md takes minutes) η = 1 is bounded and η = 2000 is not; the bracket must
 /// be consistent with its own probes.
 #[test]
 fn eta_limit_brackets_the_bound() {

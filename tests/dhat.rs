@@ -42,7 +42,7 @@ fn missing_torque_on_the_nominal_plant_is_gravity_plus_disturbance() {
 
 /// d̂ learns what the model is missing: its relative error is exactly 1 at k = 1 (d̂ = 0) and
 /// falls at every iteration of the paper run. (It is still ~0.86 at k = 20: with η = 3 the law
-/// learns slowly; see the README.)
+/// learns slowly; see docs/findings.md.)
 #[test]
 fn dhat_error_decreases_every_iteration() {
     let scenario = ValidScenario::default();

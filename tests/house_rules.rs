@@ -1,6 +1,6 @@
 //! The house rules, checked from the code itself: which part of the crate may import which, no
 //! import loop between files, and the sizes that keep files and functions readable
-//! (`docs/developers.md` draws the layers these rules keep).
+//! (`docs/developer/README.md` draws the layers these rules keep).
 //!
 //! Imports are read from the source text: every `use` tree and every path written in the code
 //! (`crate::plant::Plant`, `super::limits`, `mj_ilc::report` in the binary), each resolved to the

@@ -1,6 +1,6 @@
 //! Long horizons and sampled-data learning: what happens to law (17) after iteration 20 once it is
 //! sampled at 1 ms, what the sampled-data options change, and whether the inverse-model law learns
-//! in a few iterations. Every bound below is set from a measured figure (README, "Learning laws"),
+//! in a few iterations. Every bound below is set from a measured figure (docs/findings.md, "Learning laws"),
 //! with the margin stated; the runs are deterministic (fixed seeds), so the margins only cover
 //! changes of the code that should not change the physics.
 

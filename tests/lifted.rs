@@ -314,7 +314,7 @@ fn arnoldi_gives_the_dense_maps_spectral_radius_where_it_is_usable() {
 
 /// The analysis predicts the measured limits. `mj_ilc eta-limit` on the paper's scenario
 /// (1000 iterations, tolerance 2 %) measured lead 1 bounded at η = 18.4, lead 0 below 2.25
-/// (README, *Long horizons*); the linear map's 1000-iteration run must put lead 1 within 15 % of
+/// (docs/theory/long-horizons.md); the linear map's 1000-iteration run must put lead 1 within 15 % of
 /// 18.4 and lead 0 within 15 % of 2.25. The MuJoCo runs at 10 % below and above the predicted
 /// lead-1 limit are bounded and not bounded, which checks the prediction against the plant
 /// itself. And the classic bounds stand where theory puts them: ρ = 1 for lead 0 at every η;

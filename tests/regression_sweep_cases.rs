@@ -130,7 +130,7 @@ fn n6_a_sweep_whose_every_case_fails_or_diverges_still_merges() {
             {"plant.model": "missing.xml"},
             {"plant.model": arms.join("planar3.xml")},
             {"nominal.model": arms.join("planar3.xml")},
-            // η = 1000 blows the paper's run up in its fourth iteration (README, Findings).
+            // η = 1000 blows the paper's run up in its fourth iteration (docs/findings.md).
             {"gains.eta": 1000, "iterations": 6},
         ],
     });

@@ -3,7 +3,7 @@
 //!
 //! Bounds, the issue's: no divergence over the 20 iterations; RMS error at k = 20 at most half of
 //! k = 1; RMS error strictly decreasing over the last five iterations. None is loosened per plant.
-//! Measured (see README): k = 20 / k = 1 ratios 0.17–0.18 with d, 0.34–0.46 without.
+//! Measured (see docs/findings.md): k = 20 / k = 1 ratios 0.17–0.18 with d, 0.34–0.46 without.
 
 use mj_ilc::plant::PlantVariant;
 use mj_ilc::scenario::Scenario;

@@ -30,7 +30,7 @@ const PLANTS: [&str; 3] = ["payload.xml", "mass_plus20.xml", "damping.xml"];
 /// Writes `dir/sweep.json`: 2 η × 3 plants × 2 laws = 12 cases of 3 iterations of 0.5 s. With
 /// `MJ_ILC_ENGINE_SWEEP` set, that sweep file instead (for a whole study through the engines,
 /// e.g. `MJ_ILC_ENGINE_SWEEP=models/sweeps/gains_plants_laws.json cargo test --release --test
-/// sweep_engines -- --nocapture`, as the README's figures were obtained).
+/// sweep_engines -- --nocapture`, as the figures of docs/developer/sweep-engines.md were obtained).
 fn write_sweep(dir: &Path) -> PathBuf {
     if let Some(file) = std::env::var_os("MJ_ILC_ENGINE_SWEEP") {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);

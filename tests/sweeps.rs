@@ -248,7 +248,7 @@ fn plan_numbers_cases_in_the_documented_order() {
 fn a_failed_case_does_not_stop_the_sweep() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.json");
-    // η = 1000 blows the paper's run up in its fourth iteration (README, Findings).
+    // η = 1000 blows the paper's run up in its fourth iteration (docs/findings.md).
     std::fs::write(
         &path,
         r#"{"base": {"iterations": 2, "trajectory": {"duration": 0.5}},

@@ -12,7 +12,7 @@ use crate::studies::checked_run::{CheckedRun, RunWarning};
 /// `null` entries in `dhat_error` (iterations the d̂ check skipped).
 pub const SUMMARY_SCHEMA_VERSION: u32 = 2;
 
-/// The content of `summary.json` (schema in the README).
+/// The content of `summary.json` (schema in docs/guide/output.md).
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary<'a> {
     /// [`SUMMARY_SCHEMA_VERSION`].

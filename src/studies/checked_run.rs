@@ -354,7 +354,7 @@ mod tests {
         assert!(checked(DhatCheck::Off, 1000).is_empty());
     }
 
-    /// The cost bound the README states: from 10 iterations on, at most a tenth are checked.
+    /// The cost bound docs/guide/output.md states: from 10 iterations on, at most a tenth are checked.
     #[test]
     fn sparse_checks_at_most_a_tenth_of_a_run_of_ten_or_more() {
         for n in (10..2000).chain([10_000, 123_456, 1_000_000]) {

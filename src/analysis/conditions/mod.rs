@@ -284,7 +284,7 @@ pub struct ConditionsReport {
 ///
 /// let options = Options { grid: 36, ..Options::default() };
 /// let report = assess(&ValidScenario::default(), &options)?;
-/// // The paper's own gains do not meet its Theorem's condition 4 (see the README).
+/// // The paper's own gains do not meet its Theorem's condition 4 (see docs/theory/conditions.md).
 /// assert!(!report.paper.unwrap().conditions[3].holds);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -12,7 +12,7 @@
 //! sample falling in its basin. Along the trajectory (one dimension, sampled every control
 //! period) that is certain for any smooth model; in a box of n joints the Latin hypercube's
 //! spacing is ~N^(−1/n) of each range, so the search is a lower estimate of each supremum
-//! (an upper one of β1) whose reliability is measured, not guaranteed: see the README for the
+//! (an upper one of β1) whose reliability is measured, not guaranteed: see docs/theory/conditions.md for the
 //! spread over seeds and sample counts.
 
 use nalgebra::DVector;
