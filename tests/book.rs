@@ -1,12 +1,11 @@
 //! The commands the README and the book (`docs/`) quote are the tool's real commands.
 //!
 //! Every line of a ```sh block that runs `mj_ilc` (or `cargo run --release --bin mj_ilc -- …`,
-//! taken as the same binary) is collected. The fast tier checks that each names a subcommand and
-//! flags the binary accepts (clap refuses an unknown one with exit 2 before anything runs, which
-//! `--help` appended after the arguments would hide, so the check runs the parser on the words as
-//! written with the binary's argument check only: see `parses`). The long tier runs every block
-//! of each file in order, in one folder holding the repository's `models/`, and requires each
-//! command to exit 0. The README's install and test commands are `.ci/run`'s own steps; the
+//! taken as the same binary) is collected, and so is every concrete `mj_ilc …` quoted inline. The
+//! fast tier checks that each names a subcommand and flags the binary accepts (the binary stops
+//! after parsing its flags with `MJ_ILC_PARSE_ONLY=1`: see `parses`). The long tier runs every
+//! ```sh block of each file in order, in one folder holding the repository's `models/`, and
+//! requires each command to exit 0. The README's install and test commands are `.ci/run`'s own steps; the
 //! cluster scripts (```bash blocks) are run by `tests/sweeping/sweep_engines.rs`.
 
 use std::path::{Path, PathBuf};
@@ -92,6 +91,38 @@ fn all_quoted() -> Vec<Quoted> {
         .collect()
 }
 
+/// The `mj_ilc …` commands quoted inline (in `backticks`) in `file`, except synopses: those with
+/// a placeholder (an upper-case word such as `LAW` or `FILE`, `[optional]`, `<name>`, `a|b`,
+/// `{a,b}`, `...`, a shell variable).
+fn inline_commands(file: &Path) -> Vec<Quoted> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        for (k, span) in line.split('`').enumerate() {
+            // Odd pieces are inside backticks.
+            if k % 2 == 0 || !span.starts_with("mj_ilc ") {
+                continue;
+            }
+            let placeholder = span.contains(['[', '<', '|', '{', '$', '"'])
+                || span.contains("...")
+                || span.contains('…')
+                || span.split_whitespace().any(|w| {
+                    w.chars().any(|c| c.is_ascii_uppercase())
+                        && w.chars()
+                            .all(|c| c.is_ascii_uppercase() || c == '.' || c == ',')
+                });
+            if !placeholder {
+                out.push(Quoted {
+                    file: file.to_path_buf(),
+                    line: i + 1,
+                    text: span.split_whitespace().collect::<Vec<_>>().join(" "),
+                });
+            }
+        }
+    }
+    out
+}
+
 /// The words of `text` after `mj_ilc`, with shell globs expanded against the repository (the
 /// commands quote no quotes or variables; a test below checks that).
 fn words(text: &str) -> Vec<String> {
@@ -149,17 +180,35 @@ fn the_book_quotes_commands() {
     }
 }
 
+/// Every command of a ```sh block, and every concrete command quoted inline (the findings'
+/// commands among them: running them all takes hours, so they are checked, not run).
 #[test]
 fn every_quoted_command_is_one_the_binary_accepts() {
     let mut bad = Vec::new();
+    let inline: Vec<Quoted> = markdown_files()
+        .iter()
+        .flat_map(|f| inline_commands(f))
+        .collect();
+    assert!(inline.len() >= 20, "found only {inline:?}");
+    let place = |q: &Quoted, e: &str| format!("{}:{}: {}\n  {e}", q.file.display(), q.line, q.text);
     for q in all_quoted() {
         if let Err(e) = parses(&words(&q.text)) {
-            bad.push(format!(
-                "{}:{}: {}\n  {e}",
-                q.file.display(),
-                q.line,
-                q.text
-            ));
+            bad.push(place(&q, &e));
+        }
+    }
+    // Inline, `mj_ilc sweep` or `mj_ilc compare --config` names a subcommand or a flag: missing
+    // arguments are fine there, a name the binary does not know is not.
+    let unknown = [
+        "unexpected argument",
+        "unrecognized subcommand",
+        "invalid value",
+        "cannot be used with",
+    ];
+    for q in inline {
+        if let Err(e) = parses(&words(&q.text)) {
+            if unknown.iter().any(|u| e.contains(u)) {
+                bad.push(place(&q, &e));
+            }
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
