@@ -4,12 +4,13 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// One term a·sin(2π f t + φ).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sine {
     /// Amplitude a, N·m.
     pub amplitude: f64,
     /// Frequency f, Hz.
+    #[schemars(range(min = 0))]
     pub frequency_hz: f64,
     /// Phase φ, rad.
     #[serde(default)]

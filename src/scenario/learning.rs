@@ -5,6 +5,7 @@
 //! have one. A `gamma` beside any other law is refused when the file is read, and so is a
 //! `norm_optimal` object (the norm-optimal law's weights) beside any law but `norm_optimal`.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::per_joint::PerJoint;
@@ -14,7 +15,7 @@ use crate::control::AntiWindup;
 /// [`Law`]'s variant of the same name (its docs are plain text: `--help` shows them). Its names
 /// (`paper`, `inverse_model`, ...) are serde's, and the same for flags (`clap::ValueEnum`, with
 /// the `cli` feature) and text ([`LawName::as_str`], checked against serde's by a test).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]
 #[cfg_attr(feature = "cli", value(rename_all = "snake_case"))]
@@ -90,7 +91,7 @@ pub enum Law {
 
 /// The norm-optimal law's weights (the file's `learning.norm_optimal` object): each a number
 /// (every joint) or n numbers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct NormOptimalSpec {
     /// Weight of the squared error e_j(t_i)² at every sample, 1/rad²; finite, > 0.
@@ -116,6 +117,7 @@ pub struct NormOptimalSpec {
     /// frequency, relative to the prediction). A Newton step diverges where the plant's response
     /// exceeds the model's more than twofold, a departure above 1; `null` never switches.
     /// Finite, > 1.
+    #[schemars(extend("exclusiveMinimum" = 1))]
     pub mismatch_limit: Option<f64>,
 }
 
@@ -205,7 +207,8 @@ impl Law {
 }
 
 /// The learning law and its sampled-data options (the scenario's `learning` object).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+// Its JSON Schema is the file's flat form, `LearningFile`'s: schemars follows `try_from`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(try_from = "LearningFile", into = "LearningFile")]
 pub struct Learning {
     /// The law, with its parameters.
@@ -232,19 +235,53 @@ impl Default for Learning {
     }
 }
 
-/// The `learning` object as a file spells it: flat, with `gamma` beside the law's name.
-#[derive(Serialize, Deserialize)]
+/// The `learning` object as a file spells it: flat, with `gamma` beside the law's name. Its
+/// schema (schemars, from these fields' docs) is what a scenario file's `learning` must be;
+/// [`law_parameters_belong_to_their_law`] adds the rule [`TryFrom`] enforces below.
+#[derive(Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
+#[schemars(transform = law_parameters_belong_to_their_law)]
 struct LearningFile {
+    /// The learning law (or baseline) the controller runs.
     law: LawName,
+    /// γ of the inverse-model law, in (0, 1]; only with `"law": "inverse_model"` (default 1).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1))]
     gamma: Option<f64>,
+    /// The norm-optimal law's weights; only with `"law": "norm_optimal"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     norm_optimal: Option<NormOptimalSpec>,
+    /// Update d̂(t_i) from the record at t_{i+lead}; 0 is law (17) as printed. Samples, at most
+    /// the number of steps N.
     lead_samples: usize,
+    /// Cutoff of the zero-phase Q-filter on the updated d̂, Hz, below the Nyquist frequency
+    /// 1/(2 dt); `null` = no filter.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     qfilter_hz: Option<f64>,
+    /// Forgetting factor α in d̂ ← (1 − α) d̂ + Δ, in [0, 1); 0 = none.
+    #[schemars(range(min = 0), extend("exclusiveMaximum" = 1))]
     forgetting: f64,
+    /// What the update does where the controller saturated its torque (needs torque limits).
     anti_windup: AntiWindup,
+}
+
+/// The schema of [`Learning::try_from`]'s rule: a `gamma` (not `null`) only beside
+/// `"law": "inverse_model"`, a `norm_optimal` object only beside `"law": "norm_optimal"` (the
+/// law is then named: its default, `paper`, has neither).
+fn law_parameters_belong_to_their_law(schema: &mut schemars::Schema) {
+    let only_with = |key: &str, law: LawName| {
+        serde_json::json!({
+            "if": {"required": [key], "properties": {key: {"not": {"type": "null"}}}},
+            "then": {"required": ["law"], "properties": {"law": {"const": law.as_str()}}}
+        })
+    };
+    schema.insert(
+        "allOf".into(),
+        serde_json::json!([
+            only_with("gamma", LawName::InverseModel),
+            only_with("norm_optimal", LawName::NormOptimal)
+        ]),
+    );
 }
 
 impl Default for LearningFile {

@@ -10,7 +10,8 @@
 //!   second instance of the nominal model, each built once;
 //! - [`nominal`]: which model the controller holds ([`Nominal::resolve`], the one rule);
 //! - [`learning`] and `laws`: the `learning` object, and where each law becomes a controller's
-//!   parts.
+//!   parts;
+//! - [`schema()`]: the JSON Schema of a scenario file, generated from the serde types.
 
 pub mod build;
 mod error;
@@ -19,6 +20,7 @@ pub(crate) mod laws;
 pub mod learning;
 pub mod nominal;
 mod per_joint;
+mod schema;
 pub mod spec;
 pub mod validate;
 
@@ -29,6 +31,7 @@ pub use file::{ScenarioError, MAX_SCENARIO_BYTES, SUMMARY_KEYS};
 pub use learning::{Law, LawName, Learning, NormOptimalSpec};
 pub use nominal::{Nominal, NominalError};
 pub use per_joint::PerJoint;
+pub use schema::schema;
 pub use spec::{
     DisturbanceSpec, GainsSpec, LimitsSpec, NoiseSpec, NominalSpec, PlantSpec, Scenario,
     TrajectorySpec, MAX_ITERATIONS, MAX_SAMPLES, PAPER_GAINS,

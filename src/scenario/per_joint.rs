@@ -46,6 +46,24 @@ impl<'de> Deserialize<'de> for PerJoint {
     }
 }
 
+/// What [`PerJoint`]'s `Deserialize` accepts: a number, or an array of numbers (any length: the
+/// length is checked against the plant's n once it is known, [`PerJoint::resolve`]).
+impl schemars::JsonSchema for PerJoint {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "PerJoint".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "A number for every joint (`3`), or one number per joint (`[3, 3, 1.5]`).",
+            "anyOf": [
+                { "type": "number" },
+                { "type": "array", "items": { "type": "number" } }
+            ]
+        })
+    }
+}
+
 impl PerJoint {
     /// Checks every value with `ok`; the error names `key` (and the index of an array entry).
     ///

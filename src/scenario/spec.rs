@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::learning::Learning;
@@ -16,7 +17,7 @@ use crate::trajectory::Trajectory;
 pub const PAPER_GAINS: [f64; 4] = [150.0, 18000.0, 120.0, 3.0];
 
 /// The plant to simulate.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlantSpec {
     /// MJCF file of the plant; `null` means the built-in arm of section 4 (`models/two_link.xml`).
@@ -25,7 +26,7 @@ pub struct PlantSpec {
 
 /// The controller's nominal model (it may differ from the plant): the file's `nominal` object.
 /// Which model it makes is [`super::Nominal::resolve`]'s one rule.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct NominalSpec {
     /// A nominal MJCF file, or a JSON chain description (`.json`), read into the rigid-body model.
@@ -33,14 +34,19 @@ pub struct NominalSpec {
     /// any other n the plant's own model (the exact-model case).
     pub model: Option<PathBuf>,
     /// Mass of link 1, kg (closed-form model only).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub m1: f64,
     /// Mass of link 2, kg (closed-form model only).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub m2: f64,
     /// Length of link 1, m (closed-form model only).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub l1: f64,
     /// Length of link 2, m (closed-form model only).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub l2: f64,
     /// Gravity, m/s² (closed-form model only).
+    #[schemars(range(min = 0))]
     pub g: f64,
 }
 
@@ -66,7 +72,7 @@ impl NominalSpec {
 }
 
 /// The gains of laws (16) and (17); each a number (the same on every joint) or n numbers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct GainsSpec {
     /// Kv, 1/s.
@@ -104,10 +110,11 @@ impl GainsSpec {
 }
 
 /// The desired trajectory: q_d,j(t) = start_j + travel_j (s − sin(2πs)/(2π)), s = t/T.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrajectorySpec {
     /// Horizon T, s.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
     /// q_d(0) per joint, rad; `null`: the paper's (−π/2, 0), for n = 2 only.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -128,7 +135,7 @@ impl Default for TrajectorySpec {
 }
 
 /// The external disturbance d(t).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DisturbanceSpec {
     /// Factor on d(t); 0 turns it off.
@@ -148,7 +155,7 @@ impl Default for DisturbanceSpec {
 }
 
 /// The motors' torque limits (assumption A4 made real).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct LimitsSpec {
     /// The limits ±tau_max the controller saturates its torque at: a number or n numbers, N·m
@@ -172,14 +179,16 @@ impl Default for LimitsSpec {
 }
 
 /// Gaussian measurement noise on what the controller reads (the plant is not affected).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseSpec {
     /// Standard deviation of the noise on each measured joint angle, rad.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub q_std: f64,
     /// Standard deviation of the noise on each measured joint velocity, rad/s.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub qd_std: f64,
     /// Seed of the random sequence (required: a noisy run must be reproducible).
     #[serde(default)]
@@ -187,7 +196,7 @@ pub struct NoiseSpec {
 }
 
 /// Everything a run needs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     /// The plant.
@@ -204,14 +213,16 @@ pub struct Scenario {
     /// A3); `null` = zero.
     pub initial_offset: Option<Vec<f64>>,
     /// Number of iterations k = 1..=iterations.
+    #[schemars(range(min = 1, max = MAX_ITERATIONS))]
     pub iterations: usize,
-    /// Control period and plant step, s.
+    /// Control period and plant step, s (at most 0.1).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 0.1))]
     pub dt: f64,
     /// The learning law and its options.
     pub learning: Learning,
     /// The torque limits.
     pub limits: LimitsSpec,
-    /// Measurement noise; `None` = exact measurements.
+    /// Measurement noise; `None` (`null` or absent in a file) = exact measurements.
     pub noise: Option<NoiseSpec>,
 }
 
