@@ -25,6 +25,7 @@ mod render;
 mod robustness;
 mod run;
 mod scenario_args;
+mod schema;
 mod sweep;
 mod sweep_merge;
 mod sweep_share;
@@ -99,6 +100,14 @@ enum Command {
     /// mass, inertia tensors, as MuJoCo compiled them), to use as `nominal.model` without MuJoCo's
     /// compiler.
     Chain(chain::ChainArgs),
+    /// Prints the JSON Schema (draft 2020-12) of a scenario file, generated from the types the
+    /// reader parses into: every key, its type, default and description. Map it to the scenario
+    /// files in the editor's settings (a "$schema" key in a scenario file is refused, like any
+    /// unknown key). A summary.json's "scenario" member follows the same schema; the summary
+    /// itself does not. Checks that depend on other values or on the plant (duration a whole
+    /// multiple of dt, per-joint array lengths, the gains' signs, noise.seed given, ...) are the
+    /// reader's alone: it can refuse a file the schema accepts, and names the key.
+    Schema(schema::SchemaArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -188,6 +197,7 @@ fn main() -> ExitCode {
         Some(Command::Conditions(args)) => conditions::conditions(args),
         Some(Command::Bench(args)) => bench::bench(args),
         Some(Command::Chain(args)) => chain::chain(args),
+        Some(Command::Schema(args)) => schema::schema(args),
         Some(Command::Sweep(args)) => sweep::sweep(args),
         #[cfg(feature = "render")]
         Some(Command::Render(args)) => render::render(args),
