@@ -100,13 +100,15 @@ enum Command {
     /// mass, inertia tensors, as MuJoCo compiled them), to use as `nominal.model` without MuJoCo's
     /// compiler.
     Chain(chain::ChainArgs),
-    /// Prints the JSON Schema (draft 2020-12) of a scenario file, generated from the types the
-    /// reader parses into: every key, its type, default and description. Map it to the scenario
-    /// files in the editor's settings (a "$schema" key in a scenario file is refused, like any
-    /// unknown key). A summary.json's "scenario" member follows the same schema; the summary
-    /// itself does not. Checks that depend on other values or on the plant (duration a whole
-    /// multiple of dt, per-joint array lengths, the gains' signs, noise.seed given, ...) are the
-    /// reader's alone: it can refuse a file the schema accepts, and names the key.
+    /// Prints the JSON Schema (draft 2020-12) of a scenario file, for an editor to check them.
+    ///
+    /// The schema is generated from the types the reader parses into: every key, its type,
+    /// default and description. Map it to the scenario files in the editor's settings (a
+    /// "$schema" key in a scenario file is refused, like any unknown key). A summary.json's
+    /// "scenario" member follows the same schema; the summary itself does not. Checks that
+    /// depend on other values or on the plant (duration a whole multiple of dt, per-joint array
+    /// lengths, the gains' signs, noise.seed given, ...) are the reader's alone: it can refuse a
+    /// file the schema accepts, and then names the key.
     Schema(schema::SchemaArgs),
 }
 
