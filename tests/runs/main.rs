@@ -12,4 +12,5 @@ mod paper_reproduction;
 mod report;
 mod result_sets;
 mod scenario_files;
+mod schema;
 mod torque_limits;

@@ -2,7 +2,7 @@
 //! every shipped scenario and a written summary's `scenario`, refuses bad documents for the
 //! reason each is bad, and agrees with the library's own reader on every document here.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
