@@ -5,7 +5,7 @@
 //! fast tier checks that each names a subcommand and flags the binary accepts (the binary stops
 //! after parsing its flags with `MJ_ILC_PARSE_ONLY=1`: see `parses`). The long tier runs every
 //! ```sh block of each file in order, in one folder holding the repository's `models/`, and
-//! requires each command to exit 0. The README's install and test commands are `.ci/run`'s own steps; the
+//! requires each command to exit 0 (or 3, a diverged run a study reports). The README's install and test commands are `.ci/run`'s own steps; the
 //! cluster scripts (```bash blocks) are run by `tests/sweeping/sweep_engines.rs`.
 
 use std::path::{Path, PathBuf};
@@ -241,7 +241,9 @@ fn every_quoted_command_runs() {
                 o.status.code(),
                 started.elapsed().as_secs_f64()
             );
-            if !o.status.success() {
+            // 3 is a study's result (a law or a plant that diverged: `compare` on the UR5e's
+            // payload plant reports the inverse-model and norm-optimal laws), not a fault.
+            if !matches!(o.status.code(), Some(0 | 3)) {
                 failed.push(format!(
                     "{}:{}: {}: {:?}\n{}",
                     q.file.display(),

@@ -245,3 +245,105 @@ fn the_command_survives_bad_stdout() {
     assert_eq!(stdout(&o), "{\n");
     assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
 }
+
+/// The key paths of `node` (under `prefix`), following `$ref`s and `anyOf`/`oneOf` branches but
+/// not the `if`/`then` rules: (every path, the leaf paths, whose value is not an object of keys).
+fn key_paths(
+    schema: &Value,
+    node: &Value,
+    prefix: &str,
+    all: &mut std::collections::BTreeSet<String>,
+    leaves: &mut std::collections::BTreeSet<String>,
+) {
+    let mut node = node;
+    while let Some(r) = node.get("$ref").and_then(Value::as_str) {
+        let name = r.rsplit('/').next().unwrap();
+        node = &schema["$defs"][name];
+    }
+    for branch in ["anyOf", "oneOf"] {
+        for alt in node
+            .get(branch)
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
+            key_paths(schema, alt, prefix, all, leaves);
+        }
+    }
+    match node.get("properties").and_then(Value::as_object) {
+        Some(props) => {
+            for (key, value) in props {
+                let path = if prefix.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                all.insert(path.clone());
+                key_paths(schema, value, &path, all, leaves);
+            }
+        }
+        // A `null` branch (an optional object) is not a key of its own.
+        None if !prefix.is_empty()
+            && node.get("anyOf").is_none()
+            && node.get("oneOf").is_none()
+            && node.get("type") != Some(&json!("null")) =>
+        {
+            leaves.insert(prefix.to_string());
+        }
+        None => {}
+    }
+}
+
+/// The keys the scenario reference's table names (`docs/guide/scenarios.md`, first column;
+/// `` `a.b.q`, `.r` `` names a.b.q and a.b.r).
+fn documented_keys() -> std::collections::BTreeSet<String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide/scenarios.md");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut keys = std::collections::BTreeSet::new();
+    for line in text.lines().filter(|l| l.starts_with("| `")) {
+        let first = line.split('|').nth(1).unwrap();
+        let mut parent = String::new();
+        for (k, span) in first.split('`').enumerate() {
+            if k % 2 == 0 {
+                continue;
+            }
+            let key = match span.strip_prefix('.') {
+                Some(rest) => format!("{parent}.{rest}"),
+                None => span.to_string(),
+            };
+            parent = key
+                .rsplit_once('.')
+                .map_or(String::new(), |(p, _)| p.to_string());
+            keys.insert(key);
+        }
+    }
+    keys
+}
+
+/// The book's scenario reference and the schema (that is, the serde types) name the same keys:
+/// every documented key exists, and every key of the schema is documented, itself or as part of
+/// an object the table describes whole (`noise`).
+#[test]
+fn the_scenario_reference_names_every_key_of_the_schema() {
+    let schema = mj_ilc::scenario::schema();
+    let (mut all, mut leaves) = Default::default();
+    key_paths(&schema, &schema, "", &mut all, &mut leaves);
+    let documented = documented_keys();
+    assert!(documented.len() > 20, "{documented:?}");
+    let unknown: Vec<_> = documented.iter().filter(|k| !all.contains(*k)).collect();
+    assert!(
+        unknown.is_empty(),
+        "documented but not in the schema: {unknown:?}"
+    );
+    let covered = |leaf: &String| {
+        documented.contains(leaf)
+            || documented
+                .iter()
+                .any(|d| leaf.starts_with(d.as_str()) && leaf[d.len()..].starts_with('.'))
+    };
+    let missing: Vec<_> = leaves.iter().filter(|l| !covered(l)).collect();
+    assert!(
+        missing.is_empty(),
+        "in the schema, not in the reference: {missing:?}"
+    );
+}
