@@ -214,46 +214,66 @@ fn every_quoted_command_is_one_the_binary_accepts() {
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
-/// The long tier: every quoted command, run in order per file in a folder holding `models/`.
-#[test]
-#[ignore = "long: runs every command the book quotes (minutes); .ci/run runs it"]
-fn every_quoted_command_runs() {
+/// Runs `commands` of one file in order, in a fresh folder holding `models/`; the failures.
+fn run_in_order(commands: Vec<Quoted>) -> Vec<String> {
     let mut failed = Vec::new();
-    for file in markdown_files() {
-        let quoted = quoted_commands(&file);
-        if quoted.is_empty() {
-            continue;
-        }
-        let dir = tempfile::tempdir().unwrap();
-        std::os::unix::fs::symlink(root().join("models"), dir.path().join("models")).unwrap();
-        for q in quoted {
-            let started = std::time::Instant::now();
-            let o = Command::new(env!("CARGO_BIN_EXE_mj_ilc"))
-                .args(words(&q.text))
-                .current_dir(dir.path())
-                .output()
-                .unwrap();
-            eprintln!(
-                "{}:{}: {} -> {:?} in {:.1} s",
+    let dir = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink(root().join("models"), dir.path().join("models")).unwrap();
+    for q in commands {
+        let started = std::time::Instant::now();
+        let o = Command::new(env!("CARGO_BIN_EXE_mj_ilc"))
+            .args(words(&q.text))
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        eprintln!(
+            "{}:{}: {} -> {:?} in {:.1} s",
+            q.file.display(),
+            q.line,
+            q.text,
+            o.status.code(),
+            started.elapsed().as_secs_f64()
+        );
+        // 3 is a study's result (a law or a plant that diverged: `compare` on the UR5e's
+        // payload plant reports the inverse-model and norm-optimal laws), not a fault.
+        if !matches!(o.status.code(), Some(0 | 3)) {
+            failed.push(format!(
+                "{}:{}: {}: {:?}\n{}",
                 q.file.display(),
                 q.line,
                 q.text,
                 o.status.code(),
-                started.elapsed().as_secs_f64()
-            );
-            // 3 is a study's result (a law or a plant that diverged: `compare` on the UR5e's
-            // payload plant reports the inverse-model and norm-optimal laws), not a fault.
-            if !matches!(o.status.code(), Some(0 | 3)) {
-                failed.push(format!(
-                    "{}:{}: {}: {:?}\n{}",
-                    q.file.display(),
-                    q.line,
-                    q.text,
-                    o.status.code(),
-                    String::from_utf8_lossy(&o.stderr)
-                ));
-            }
+                String::from_utf8_lossy(&o.stderr)
+            ));
         }
     }
+    failed
+}
+
+/// The long tier: every quoted ```sh command, run in order per file.
+#[test]
+#[ignore = "long: runs every command the book's ```sh blocks quote (minutes); .ci/run runs it"]
+fn every_quoted_command_runs() {
+    let failed: Vec<String> = markdown_files()
+        .into_iter()
+        .flat_map(|f| run_in_order(quoted_commands(&f)))
+        .collect();
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
+
+/// The reproduction of the findings: every concrete command `docs/findings.md` quotes inline
+/// (those that parse: `mj_ilc render` alone names the subcommand), in order. `MJ_ILC_BOOK_ONLY=TEXT` keeps the commands containing TEXT.
+#[test]
+#[ignore = "hours: reproduces every finding; .ci/run skips it (docs/developer/ci.md)"]
+fn every_finding_command_runs() {
+    let only = std::env::var("MJ_ILC_BOOK_ONLY").ok();
+    let commands: Vec<Quoted> = inline_commands(&root().join("docs/findings.md"))
+        .into_iter()
+        .filter(|q| only.as_deref().is_none_or(|o| q.text.contains(o)))
+        // `mj_ilc render` alone names the subcommand; a command is what parses.
+        .filter(|q| parses(&words(&q.text)).is_ok())
+        .collect();
+    assert!(!commands.is_empty(), "no command matches {only:?}");
+    let failed = run_in_order(commands);
     assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
