@@ -7,7 +7,7 @@
 //! opens the same file with ffmpeg's own seekable file protocol, so the WebM muxer goes back to
 //! write the duration and the cues in its header (writing to `pipe:1` would not: a pipe cannot
 //! seek, and the video would have no duration). The descriptor is handed over as standard
-//! output because that needs no code between fork and exec (no `unsafe`).
+//! output because that needs no code of ours between fork and exec (no `pre_exec` hook).
 //!
 //! Where the folder's file system has no `O_TMPFILE` (NFS, old kernels) or `/proc` is not
 //! mounted, a named temporary file beside the target is renamed into place, as for every other
