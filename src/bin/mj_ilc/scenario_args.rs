@@ -11,8 +11,8 @@ use crate::Failure;
 /// The scenario: a file, and flags that override it.
 #[derive(Debug, Args)]
 pub struct ScenarioArgs {
-    /// JSON scenario file (keys in the README; a summary.json written by mj_ilc is accepted and
-    /// re-runs that result). Flags override its values. [default: the paper's scenario]
+    /// JSON scenario file (keys in docs/guide/scenarios.md, its schema from `mj_ilc schema`; a
+    /// summary.json written by mj_ilc is accepted and re-runs that result). Flags override its values. [default: the paper's scenario]
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
 

@@ -27,7 +27,7 @@ enum SweepCommand {
     /// Prints the number of cases N and one line per case (id and values); every case is built
     /// and validated, nothing runs
     Plan {
-        /// The sweep file (JSON: "base", "axes", "cases"; see the README)
+        /// The sweep file (JSON: "base", "axes", "cases"; docs/guide/sweeps.md)
         sweep: PathBuf,
         /// Print the plan as JSON instead
         #[arg(long)]
