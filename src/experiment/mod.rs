@@ -13,7 +13,7 @@ use rand_distr::{Distribution, Normal};
 
 use crate::control::Controller;
 use crate::disturbance::Disturbance;
-use crate::plant::Plant;
+use crate::plant::{Plant, PlantLost, StepError};
 
 /// Gaussian noise on the measured q and q̇, from a seeded generator (reproducible).
 #[derive(Debug, Clone)]
@@ -69,6 +69,19 @@ pub enum SetupError {
         /// Its n.
         found: usize,
     },
+}
+
+/// Why [`run`] returned no outcome: the pieces do not fit, or the plant was lost mid-run (a
+/// plant in another process stopped answering). A divergence is an outcome, not an error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoopError {
+    /// The pieces do not fit together; nothing has run.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// The plant stopped answering; what ran is not a result.
+    #[error("{0}")]
+    Lost(#[from] PlantLost),
 }
 
 /// What the loop needs besides the plant and the controller.
@@ -132,13 +145,14 @@ pub fn check(
 /// allocates per step; per iteration, only the stored figures of more than 8 joints do.
 ///
 /// # Errors
-/// The pieces do not fit together (see [`check`]); nothing has run then.
+/// The pieces do not fit together (see [`check`]); nothing has run then. The plant was lost
+/// ([`StepError::Lost`]): the run stops there, and `on_iteration` does not see that iteration.
 pub fn run(
     plant: &mut dyn Plant,
     controller: &mut dyn Controller,
     setup: &RunSetup,
     on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
-) -> Result<RunOutcome, SetupError> {
+) -> Result<RunOutcome, LoopError> {
     check(plant, controller, setup)?;
     let n = setup.steps;
     let joints = plant.dof();
@@ -166,7 +180,7 @@ pub fn run(
             &d_all,
             &mut measured,
             &mut trace,
-        );
+        )?;
         let stats = trace.stats(k, divergence.is_some());
         on_iteration(&stats, &trace);
         iterations.push(stats);
@@ -195,6 +209,9 @@ struct Measured {
 
 /// Iteration `k` from its reset to its end, or to the sample where it diverged (returned), into
 /// `trace`. `d_all` holds d(t_i), one column per sample.
+///
+/// # Errors
+/// The plant was lost.
 fn iterate(
     k: usize,
     plant: &mut dyn Plant,
@@ -203,14 +220,18 @@ fn iterate(
     d_all: &nalgebra::DMatrix<f64>,
     measured: &mut Measured,
     trace: &mut Trace,
-) -> Option<Divergence> {
+) -> Result<Option<Divergence>, PlantLost> {
     let (n, dt) = (setup.steps, plant.dt());
-    if let Err(e) = plant.reset(&setup.q0, &setup.qd0) {
-        return Some(Divergence {
-            k,
-            t: 0.0,
-            reason: format!("the plant could not be reset: {e}"),
-        });
+    match plant.reset(&setup.q0, &setup.qd0) {
+        Ok(()) => {}
+        Err(StepError::Lost(lost)) => return Err(lost),
+        Err(e) => {
+            return Ok(Some(Divergence {
+                k,
+                t: 0.0,
+                reason: format!("the plant could not be reset: {e}"),
+            }))
+        }
     }
     for i in 0..=n {
         let t = i as f64 * dt;
@@ -226,21 +247,25 @@ fn iterate(
         let d = d.as_slice();
         trace.push(t, q, qd, cmd, d);
         if !cmd.tau.iter().all(|x| x.is_finite()) {
-            return Some(Divergence {
+            return Ok(Some(Divergence {
                 k,
                 t,
                 reason: "the controller's torque became non-finite".into(),
-            });
+            }));
         }
         if i < n {
-            if let Err(e) = plant.step(cmd.tau.as_slice(), d) {
-                return Some(Divergence {
-                    k,
-                    t: t + dt,
-                    reason: e.to_string(),
-                });
+            match plant.step(cmd.tau.as_slice(), d) {
+                Ok(()) => {}
+                Err(StepError::Lost(lost)) => return Err(lost),
+                Err(e) => {
+                    return Ok(Some(Divergence {
+                        k,
+                        t: t + dt,
+                        reason: e.to_string(),
+                    }))
+                }
             }
         }
     }
-    None
+    Ok(None)
 }

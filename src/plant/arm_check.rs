@@ -85,6 +85,15 @@ pub enum ModelError {
         #[source]
         reason: ArmError,
     },
+    /// A socket plant was asked for without the nominal model that describes it.
+    #[error(
+        "plant.socket needs nominal.model: the tool knows a plant in another process only by \
+         its nominal model (an MJCF, URDF or .json chain file of the plant's joints)"
+    )]
+    SocketWithoutNominal,
+    /// A JSON chain description could not be read or is not valid (the message names the file).
+    #[error(transparent)]
+    Chain(#[from] crate::dynamics::ChainError),
     /// A URDF file's joint limits could not be read.
     #[error("{path}: {what}")]
     Urdf {

@@ -30,6 +30,20 @@ pub enum StepError {
         /// Its name of the warning, e.g. `mjWARN_BADQACC`.
         warning: String,
     },
+    /// The plant stopped answering (a plant in another process closed its connection, answered
+    /// too late or in a form the tool cannot read, or reported an error). This is not a
+    /// divergence: the run failed, and nothing of it is a result.
+    #[error("{0}")]
+    Lost(#[from] PlantLost),
+}
+
+/// A plant that stopped answering: where it was and what happened, in one line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct PlantLost {
+    /// What happened, naming the plant's address and the step, e.g. `plant unix:/tmp/arm.sock
+    /// closed the connection at step 312 of iteration 4`.
+    pub message: String,
 }
 
 /// A warning a plant raised that did not stop it, and how many times.
@@ -132,6 +146,18 @@ pub enum PlantError {
         /// What was asked for, e.g. `inverse dynamics`.
         capability: &'static str,
     },
+    /// The plant is not the arm the scenario describes: a plant in another process that
+    /// answers with another number of joints or protocol, or refuses the arm.
+    #[error("{arm}: {what}")]
+    Mismatch {
+        /// The arm's name (a socket plant's address).
+        arm: String,
+        /// How it differs.
+        what: String,
+    },
+    /// The plant could not be reached, or stopped answering before the run began.
+    #[error("{0}")]
+    Lost(#[from] PlantLost),
     /// The simulator could not make it (e.g. out of memory).
     #[error("{arm}: {source}")]
     Simulator {

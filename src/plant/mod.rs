@@ -18,14 +18,15 @@ mod chain_loader;
 mod drive;
 mod mujoco_arm;
 mod mujoco_plant;
+pub mod socket;
 mod urdf;
 
 pub use analytic::{AnalyticArm, AnalyticPlant};
 pub use arm_check::{check_arm_model, ArmError, ModelError};
 pub use arm_info::{ArmInfo, DriveKind, JointInfo, Keyframe, LimitSource, Simulator, TorqueLimit};
 pub use boundary::{
-    BareLoop, InverseDynamics, Plant, PlantError, PlantFactory, PlantOptions, PlantWarning,
-    StepError,
+    BareLoop, InverseDynamics, Plant, PlantError, PlantFactory, PlantLost, PlantOptions,
+    PlantWarning, StepError,
 };
 pub use catalog::{PlantVariant, PLANTS};
 pub use chain_file::{read_chain_file, ChainFileError};

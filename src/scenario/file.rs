@@ -223,6 +223,9 @@ fn full_shape() -> serde_json::Value {
         ..Scenario::default()
     };
     s.plant.model = Some(PathBuf::new());
+    s.plant.joints = Some(Vec::new());
+    s.plant.socket = Some(crate::plant::socket::SocketAddress::Unix(PathBuf::new()));
+    s.plant.timeout = Some(1.0);
     s.nominal.model = Some(PathBuf::new());
     s.trajectory.start = Some(vec![0.0]);
     s.trajectory.travel = Some(vec![0.0]);

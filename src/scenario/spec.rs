@@ -10,6 +10,8 @@ use super::learning::Learning;
 use super::per_joint::PerJoint;
 use crate::disturbance::Sine;
 use crate::dynamics::TwoLinkArm;
+use crate::plant::socket::{self, SocketAddress};
+use crate::plant::PlantFactory;
 use crate::trajectory::Trajectory;
 
 /// The gains of section 4: kv = 150 1/s, kp = 18000 1/s² (= σ kv), σ = 120 1/s,
@@ -28,16 +30,41 @@ pub struct PlantSpec {
     /// model holds them rigid at their reference pose.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joints: Option<Vec<String>>,
+    /// A plant served by another process, `unix:PATH` or `tcp:HOST:PORT`, driven by protocol 1
+    /// (`docs/reference/socket-protocol.md`) instead of a model file; needs `nominal.model`,
+    /// which is then all the tool knows of the arm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Option<String>", extend("pattern" = "^(unix:.+|tcp:.+:[0-9]+)$"))]
+    pub socket: Option<SocketAddress>,
+    /// How long a socket plant's answer is awaited, s; `null`: 10 s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 86400))]
+    pub timeout: Option<f64>,
 }
 
 impl PlantSpec {
-    /// The plant this names, loaded with its chain handed to the controller and timed to the
-    /// control period `dt` ([`crate::plant::load_arm_chain`]).
+    /// The plant this names, timed to the control period `dt`: the model file loaded with its
+    /// chain handed to the controller ([`crate::plant::load_arm_chain`]), or, with `socket`, the
+    /// plant at that address known by the nominal model file `nominal`
+    /// ([`crate::plant::socket::load_socket_arm`]).
     ///
     /// # Errors
-    /// As [`crate::plant::load_arm_chain`].
-    pub fn load(&self, dt: f64) -> Result<crate::plant::MujocoArm, crate::plant::ModelError> {
-        crate::plant::load_arm_chain(self.model.as_deref(), self.joints.as_deref(), dt)
+    /// As those two; a socket without a nominal model file.
+    pub fn load(
+        &self,
+        nominal: Option<&std::path::Path>,
+        dt: f64,
+    ) -> Result<std::sync::Arc<dyn PlantFactory>, crate::plant::ModelError> {
+        let joints = self.joints.as_deref();
+        let Some(address) = &self.socket else {
+            let arm = crate::plant::load_arm_chain(self.model.as_deref(), joints, dt)?;
+            return Ok(std::sync::Arc::new(arm));
+        };
+        let timeout = self.timeout.unwrap_or(socket::DEFAULT_TIMEOUT);
+        let timeout = socket::timeout_of(timeout).unwrap_or_default();
+        let nominal = nominal.ok_or(crate::plant::ModelError::SocketWithoutNominal)?;
+        let arm = socket::load_socket_arm(address.clone(), timeout, nominal, joints, dt)?;
+        Ok(std::sync::Arc::new(arm))
     }
 }
 
@@ -282,5 +309,14 @@ impl Scenario {
     /// The number of steps N = T/dt of one iteration (samples are i = 0..=N).
     pub fn steps(&self) -> usize {
         (self.trajectory.duration / self.dt).round() as usize
+    }
+
+    /// The plant `plant` names, stepped every `dt` ([`PlantSpec::load`], a socket's known by
+    /// `nominal.model`).
+    ///
+    /// # Errors
+    /// As [`PlantSpec::load`].
+    pub fn load_plant(&self) -> Result<std::sync::Arc<dyn PlantFactory>, crate::plant::ModelError> {
+        self.plant.load(self.nominal.model.as_deref(), self.dt)
     }
 }

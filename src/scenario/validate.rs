@@ -90,6 +90,7 @@ impl Scenario {
     /// Every check of [`Scenario::validate`].
     fn check_values(&self) -> Result<(), InvalidValue> {
         self.check_joint_names()?;
+        self.check_socket()?;
         self.check_numbers()?;
         self.check_horizon()?;
         self.check_disturbance()?;
@@ -122,6 +123,53 @@ impl Scenario {
             )),
             None => Ok(()),
         }
+    }
+
+    /// `plant.socket`: with `nominal.model` and without `plant.model`; `plant.timeout` a
+    /// timeout, and only with a socket.
+    fn check_socket(&self) -> Result<(), InvalidValue> {
+        let bad = |key: &str, value: String, expected: &str| InvalidValue {
+            key: key.into(),
+            value,
+            expected: expected.into(),
+        };
+        if let Some(t) = self.plant.timeout {
+            if self.plant.socket.is_none() {
+                return Err(bad(
+                    "plant.timeout",
+                    crate::format::number(t),
+                    "no timeout without plant.socket (only a plant in another process is waited for)",
+                ));
+            }
+            if crate::plant::socket::timeout_of(t).is_none() {
+                return Err(bad(
+                    "plant.timeout",
+                    crate::format::number(t),
+                    "a number of seconds > 0 and at most 86400",
+                ));
+            }
+        }
+        let Some(address) = &self.plant.socket else {
+            return Ok(());
+        };
+        if let Some(model) = &self.plant.model {
+            return Err(bad(
+                "plant.model",
+                model.display().to_string(),
+                &format!("null with plant.socket {address} (the plant is the one served there)"),
+            ));
+        }
+        if self.nominal.model.is_none() {
+            return Err(bad(
+                "nominal.model",
+                "null".into(),
+                &format!(
+                    "a model file with plant.socket {address}: an MJCF, URDF or .json chain of the \
+                     plant's joints (all the tool knows of a plant in another process)"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The positive numbers, the gains, the limits and the trajectory's angles.

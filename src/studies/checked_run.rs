@@ -8,7 +8,9 @@ use serde::Serialize;
 
 use crate::analysis::MissingTorque;
 use crate::control::{Controller, TorqueLimits};
-use crate::experiment::{self, IterationStats, JointSeries, RunOutcome, SetupError, Trace};
+use crate::experiment::{
+    self, IterationStats, JointSeries, LoopError, RunOutcome, SetupError, Trace,
+};
 use crate::plant::{ArmInfo, PlantError, PlantFactory, PlantWarning};
 use crate::scenario::{BuildError, Nominal, RunPlan, ValidScenario};
 
@@ -25,6 +27,29 @@ pub enum RunError {
     /// The plant, controller and setup do not fit together.
     #[error(transparent)]
     Setup(#[from] SetupError),
+    /// The plant stopped answering mid-run (a plant in another process): the run failed.
+    #[error("{0}")]
+    Lost(#[from] crate::plant::PlantLost),
+}
+
+impl From<LoopError> for RunError {
+    fn from(e: LoopError) -> Self {
+        match e {
+            LoopError::Setup(e) => RunError::Setup(e),
+            LoopError::Lost(e) => RunError::Lost(e),
+        }
+    }
+}
+
+impl RunError {
+    /// Whether the plant was lost or could not be reached (a fault of the plant's process or
+    /// connection, not of the input): [`RunError::Lost`], [`PlantError::Lost`].
+    pub fn is_plant_lost(&self) -> bool {
+        matches!(
+            self,
+            RunError::Lost(_) | RunError::Plant(PlantError::Lost(_))
+        )
+    }
 }
 
 impl From<crate::scenario::InvalidValue> for RunError {

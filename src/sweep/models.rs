@@ -8,12 +8,38 @@ use rayon::prelude::*;
 
 use super::spec::Case;
 use crate::experiment::{IterationStats, Trace};
-use crate::plant::{load_arm_chain, ModelError, PlantFactory};
-use crate::scenario::ValidScenario;
+use crate::plant::socket::SocketAddress;
+use crate::plant::{ModelError, PlantFactory};
+use crate::scenario::{Scenario, ValidScenario};
 use crate::studies::checked_run::{self, CheckedRun, DhatCheck, RunError};
 
-/// A plant file (`None`: the built-in arm), its chain's joints and a control period's bits.
-type ArmKey = (Option<PathBuf>, Option<Vec<String>>, u64);
+/// What makes a case's plant: its file (`None`: the built-in arm), its chain's joints, a socket
+/// with its timeout's bits and the nominal file that describes it, and a control period's bits.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+struct ArmKey {
+    model: Option<PathBuf>,
+    joints: Option<Vec<String>>,
+    socket: Option<(SocketAddress, Option<u64>, Option<PathBuf>)>,
+    dt: u64,
+}
+
+impl ArmKey {
+    fn of(scenario: &Scenario) -> ArmKey {
+        let p = &scenario.plant;
+        ArmKey {
+            model: p.model.clone(),
+            joints: p.joints.clone(),
+            socket: p.socket.clone().map(|address| {
+                (
+                    address,
+                    p.timeout.map(f64::to_bits),
+                    scenario.nominal.model.clone(),
+                )
+            }),
+            dt: scenario.dt.to_bits(),
+        }
+    }
+}
 
 /// An arm, or why its file could not be loaded.
 type Loaded = Result<Arc<dyn PlantFactory>, Arc<ModelError>>;
@@ -29,23 +55,15 @@ impl Models {
     /// Loads the plant of every case in `cases`, in parallel; a file that cannot be loaded is
     /// kept as its error, for the cases that use it to report.
     pub fn load<'a>(cases: impl IntoIterator<Item = &'a Case>) -> Models {
-        let mut keys: Vec<ArmKey> = cases
+        let mut keys: Vec<(ArmKey, &Scenario)> = cases
             .into_iter()
-            .map(|c| {
-                let p = &c.scenario.plant;
-                (p.model.clone(), p.joints.clone(), c.scenario.dt.to_bits())
-            })
+            .map(|c| (ArmKey::of(&c.scenario), &*c.scenario))
             .collect();
-        keys.sort();
-        keys.dedup();
+        keys.sort_by(|a, b| a.0.cmp(&b.0));
+        keys.dedup_by(|a, b| a.0 == b.0);
         let loaded = keys
             .into_par_iter()
-            .map(|key| {
-                let arm = load_arm_chain(key.0.as_deref(), key.1.as_deref(), f64::from_bits(key.2))
-                    .map(|a| Arc::new(a) as Arc<dyn PlantFactory>)
-                    .map_err(Arc::new);
-                (key, arm)
-            })
+            .map(|(key, scenario)| (key, scenario.load_plant().map_err(Arc::new)))
             .collect();
         Models { loaded }
     }
@@ -55,9 +73,7 @@ impl Models {
     /// # Errors
     /// Its file could not be loaded (the message names it), or it was not among the cases loaded.
     pub fn get(&self, scenario: &ValidScenario) -> Result<&Arc<dyn PlantFactory>, CaseError> {
-        let p = &scenario.plant;
-        let key = (p.model.clone(), p.joints.clone(), scenario.dt.to_bits());
-        match self.loaded.get(&key) {
+        match self.loaded.get(&ArmKey::of(scenario)) {
             Some(Ok(arm)) => Ok(arm),
             Some(Err(e)) => Err(CaseError::Model(Arc::clone(e))),
             None => Err(CaseError::NotLoaded),

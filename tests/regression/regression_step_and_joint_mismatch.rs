@@ -4,7 +4,7 @@
 //! now typed errors from `experiment::run`, before anything runs.
 
 use mj_ilc::dynamics::TwoLinkArm;
-use mj_ilc::experiment::{self, SetupError};
+use mj_ilc::experiment::{self, LoopError, SetupError};
 use mj_ilc::plant::{AnalyticArm, AnalyticPlant, PlantFactory};
 use mj_ilc::scenario::ValidScenario;
 
@@ -24,10 +24,10 @@ fn plant_step_other_than_the_control_period_is_refused() {
     .unwrap_err();
     assert_eq!(
         e,
-        SetupError::StepMismatch {
+        LoopError::Setup(SetupError::StepMismatch {
             plant: 0.002,
             controller: 0.001
-        }
+        })
     );
     assert!(!ran, "nothing may run");
 }
@@ -60,10 +60,10 @@ fn controller_of_other_joints_is_refused() {
     .unwrap_err();
     assert_eq!(
         e,
-        SetupError::JointMismatch {
+        LoopError::Setup(SetupError::JointMismatch {
             plant: 2,
             piece: "the controller",
             found: 3
-        }
+        })
     );
 }

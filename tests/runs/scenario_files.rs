@@ -3,7 +3,6 @@
 
 use crate::common;
 use common::{arm_xml, mj_ilc, stderr, summary, write, TWO_MOTORS};
-use mj_ilc::plant::PlantFactory;
 use mj_ilc::scenario::Scenario;
 use mj_ilc::studies::checked_run::{self, DhatCheck};
 use std::path::Path;
@@ -177,14 +176,13 @@ fn example_scenarios_run() {
             .with(|s| s.iterations = 2)
             .unwrap();
         let model = s
-            .plant
-            .load(s.dt)
+            .load_plant()
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         // What a file leaves unsaid is decided for its arm, as the command line does.
         let (s, _) = mj_ilc::analysis::arm_defaults::fill(&s, model.info(), false)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         let s = s.validate().unwrap();
-        let r = checked_run::run_scenario(&s, &model, DhatCheck::Sparse, &mut |_, _| {}).unwrap();
+        let r = checked_run::run_scenario(&s, model.as_ref(), DhatCheck::Sparse, &mut |_, _| {}).unwrap();
         assert!(r.outcome.divergence.is_none(), "{}", p.display());
         n += 1;
     }

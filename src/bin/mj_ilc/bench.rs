@@ -6,7 +6,6 @@ use std::time::Instant;
 use clap::Args;
 
 use mj_ilc::experiment::{IterationStats, Trace};
-use mj_ilc::plant::PlantFactory;
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
 use mj_ilc::studies::bench::{self, BenchError};
 use mj_ilc::studies::checked_run::{self, DhatCheck};
@@ -56,7 +55,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     }
     let scenario = build_scenario(&args.scenario, None)?;
     if args.bare_steps {
-        let arm = scenario.plant.load(scenario.dt).map_err(Failure::input)?;
+        let arm = scenario.load_plant().map_err(Failure::input)?;
         let mut bare = arm.bare_loop().map_err(Failure::input)?;
         bare.run(scenario.iterations, scenario.steps());
         return Ok(());
@@ -66,28 +65,33 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     }
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
     let set = result_set(&args.out)?;
-    let speeds = bench::loop_speeds(&scenario, &arm, args.repeat).map_err(|e| match e {
+    let speeds = bench::loop_speeds(&scenario, arm.as_ref(), args.repeat).map_err(|e| match e {
         // A diverging scenario measures nothing: exit 3, as every command for a divergence.
         BenchError::Diverged { .. } => Failure {
             code: 3,
             message: e.to_string(),
         },
-        other => Failure::input(other),
+        other => Failure::run(other),
     })?;
 
     // Writing a run's files: the summary of a whole run and the traces of its first iteration.
-    let result = checked_run::run_scenario(&scenario, &arm, DhatCheck::default(), &mut |_, _| {})
-        .map_err(Failure::input)?;
+    let result = checked_run::run_scenario(
+        &scenario,
+        arm.as_ref(),
+        DhatCheck::default(),
+        &mut |_, _| {},
+    )
+    .map_err(Failure::run)?;
     let mut first = Trace::default();
     let mut last_stats: Option<IterationStats> = None;
     let one = scenario
         .with(|s| s.iterations = 1)
         .map_err(Failure::input)?;
-    checked_run::run_outcome(&one, &arm, &mut |s, t| {
+    checked_run::run_outcome(&one, arm.as_ref(), &mut |s, t| {
         first.copy_from(t);
         last_stats = Some(s.clone());
     })
-    .map_err(Failure::input)?;
+    .map_err(Failure::run)?;
     let mut times = Vec::with_capacity(args.repeat);
     for _ in 0..args.repeat {
         let start = Instant::now();

@@ -5,7 +5,6 @@
 use clap::Args;
 
 use mj_ilc::analysis::conditions::{self, ConditionsError, Options};
-use mj_ilc::plant::PlantFactory;
 use mj_ilc::report;
 
 use crate::{build_scenario, in_config, Failure, ScenarioArgs};

@@ -10,14 +10,15 @@ use crate::{in_config, validated, Failure, ScenarioArgs};
 pub fn plant_and_defaults(
     args: &ScenarioArgs,
     scenario: ValidScenario,
-) -> Result<(ValidScenario, mj_ilc::plant::MujocoArm), Failure> {
-    let arm = scenario.plant.load(scenario.dt).map_err(Failure::input)?;
-    let scenario = with_defaults(
-        args,
-        scenario,
-        mj_ilc::plant::PlantFactory::info(&arm),
-        false,
-    )?;
+) -> Result<
+    (
+        ValidScenario,
+        std::sync::Arc<dyn mj_ilc::plant::PlantFactory>,
+    ),
+    Failure,
+> {
+    let arm = scenario.load_plant().map_err(Failure::input)?;
+    let scenario = with_defaults(args, scenario, arm.info(), false)?;
     Ok((scenario, arm))
 }
 

@@ -4,7 +4,6 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use mj_ilc::plant::PlantFactory;
 use mj_ilc::report;
 
 use crate::defaults::with_defaults;
@@ -45,7 +44,7 @@ pub fn init(args: &InitArgs) -> Result<(), Failure> {
         }
     }
     let scenario = validated(&args.scenario, scenario)?;
-    let arm = scenario.plant.load(scenario.dt).map_err(Failure::input)?;
+    let arm = scenario.load_plant().map_err(Failure::input)?;
     let explicit = with_defaults(&args.scenario, scenario, arm.info(), true)?;
     // Planned once, so a scenario that would be refused is not written.
     explicit

@@ -8,7 +8,9 @@ use serde::Serialize;
 
 use mj_ilc::experiment::Status;
 use mj_ilc::format::number;
-use mj_ilc::plant::{load_arm, MujocoArm, PlantVariant, PLANTS};
+use std::sync::Arc;
+
+use mj_ilc::plant::{PlantFactory, PlantVariant, PLANTS};
 use mj_ilc::report::{self, plots};
 use mj_ilc::scenario::ValidScenario;
 use mj_ilc::studies::compare;
@@ -84,9 +86,9 @@ fn study_scenario(
 /// built-in arm), with its name for the tables.
 fn plant_arm(
     plant: Option<&str>,
-    model: Option<&std::path::Path>,
-    dt: f64,
-) -> Result<(String, MujocoArm), Failure> {
+    scenario: &ValidScenario,
+    loaded: Arc<dyn PlantFactory>,
+) -> Result<(String, Arc<dyn PlantFactory>), Failure> {
     if let Some(name) = plant {
         let variant = PlantVariant::find(name).ok_or_else(|| {
             let names: Vec<&str> = PLANTS.iter().map(|p| p.name).collect();
@@ -95,14 +97,15 @@ fn plant_arm(
                 names.join(", ")
             ))
         })?;
-        return Ok((
-            variant.name.to_string(),
-            variant.load(dt).map_err(Failure::input)?,
-        ));
+        let arm = variant.load(scenario.dt).map_err(Failure::input)?;
+        return Ok((variant.name.to_string(), Arc::new(arm)));
     }
-    let arm = load_arm(model, dt).map_err(Failure::input)?;
-    let name = model.map_or_else(|| "nominal".to_string(), |p| p.display().to_string());
-    Ok((name, arm))
+    let name = match (&scenario.plant.socket, &scenario.plant.model) {
+        (Some(address), _) => address.to_string(),
+        (None, Some(p)) => p.display().to_string(),
+        (None, None) => "nominal".to_string(),
+    };
+    Ok((name, loaded))
 }
 
 pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
@@ -111,14 +114,15 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
         args.model.as_deref(),
         DEFAULT_COMPARE_ITERATIONS,
     )?;
-    let (base, _) = crate::defaults::plant_and_defaults(&args.scenario, base)?;
-    let (plant_name, arm) = plant_arm(args.plant.as_deref(), base.plant.model.as_deref(), base.dt)?;
+    let (base, loaded) = crate::defaults::plant_and_defaults(&args.scenario, base)?;
+    let (plant_name, arm) = plant_arm(args.plant.as_deref(), &base, loaded)?;
     let set = result_set(&args.output.out)?;
     let progress = Progress::new(compare::variants().len(), "law");
     let body =
         // A run that cannot start (the scenario does not fit the plant) is bad input, as for
         // the main job.
-        compare::run_all(&base, &plant_name, &arm, &|| progress.inc()).map_err(Failure::input)?;
+        compare::run_all(&base, &plant_name, arm.as_ref(), &|| progress.inc())
+            .map_err(Failure::run)?;
     progress.finish();
     let rows = &body.laws;
 
@@ -183,12 +187,12 @@ pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
     let (base, arm) = crate::defaults::plant_and_defaults(&args.scenario, base)?;
     let set = result_set(&args.out)?;
     let limits = search
-        .run(&base, &arm, &|lead, p| {
+        .run(&base, arm.as_ref(), &|lead, p| {
             errln!("lead {lead}: η = {:.4} {}", p.eta, p.status.as_str());
         })
         .map_err(|e| match e {
             EtaLimitError::Bracket { .. } => Failure::input(format!("{e} (--low, --high)")),
-            other => Failure::input(other),
+            other => Failure::run(other),
         })?;
     outp!("{}", report::tables::eta_limit_text(&base, &limits));
     #[derive(Serialize)]

@@ -7,7 +7,7 @@ use clap::Args;
 
 use mj_ilc::analysis::lifted::{PredictError, ARNOLDI_STEPS};
 use mj_ilc::format::number;
-use mj_ilc::plant::MujocoArm;
+use mj_ilc::plant::PlantFactory;
 use mj_ilc::report::{self, plots};
 use mj_ilc::scenario::{Law, ValidScenario};
 use mj_ilc::studies::eta_limit::MIN_TOLERANCE;
@@ -100,12 +100,13 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         .check(scenario.steps())
         .map_err(|e| Failure::input(format!("--{e}")))?;
     let set = result_set(&args.out)?;
-    let plant = scenario.plant.model.as_ref().map_or_else(
-        || "the built-in two-link arm".to_string(),
-        |p| p.display().to_string(),
-    );
+    let plant = match (&scenario.plant.socket, &scenario.plant.model) {
+        (Some(address), _) => format!("the plant at {address}"),
+        (None, Some(p)) => p.display().to_string(),
+        (None, None) => "the built-in two-link arm".to_string(),
+    };
     if matches!(scenario.learning.law, Law::NormOptimal(_)) {
-        return norm_optimal(args, &scenario, &arm, set, &plant);
+        return norm_optimal(args, &scenario, arm.as_ref(), set, &plant);
     }
     let estimated: Vec<String> = args
         .leads
@@ -130,7 +131,7 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
             args.horizon
         );
     }
-    let result = lifted::analyse(&scenario, &arm, &options).map_err(study_failure)?;
+    let result = lifted::analyse(&scenario, arm.as_ref(), &options).map_err(study_failure)?;
     let mut text = report::tables::lifted_text(&plant, &result);
     if scenario.nominal.model.is_some() && scenario.nominal.model != scenario.plant.model {
         text.push_str(
@@ -199,7 +200,7 @@ fn publish<T: serde::Serialize>(
 fn norm_optimal(
     args: &LiftedArgs,
     scenario: &ValidScenario,
-    arm: &MujocoArm,
+    arm: &dyn PlantFactory,
     set: report::ResultSet,
     plant: &str,
 ) -> Result<(), Failure> {
@@ -227,6 +228,6 @@ fn study_failure(e: LiftedStudyError) -> Failure {
     match e {
         LiftedStudyError::Predict(PredictError::Linearisation(_)) => Failure::output(e),
         LiftedStudyError::EtaLimit(e) => Failure::input(format!("{e} (--low, --high)")),
-        other => Failure::input(other),
+        other => Failure::run(other),
     }
 }

@@ -137,6 +137,20 @@ impl Failure {
             message: message.to_string(),
         }
     }
+    /// A run or study that could not go on: exit 1 if the plant was lost (a plant in another
+    /// process that cannot be reached or stopped answering), else 2 (what was asked does not fit).
+    pub fn run(e: impl std::error::Error + 'static) -> Self {
+        let chain = std::iter::successors(Some(&e as &(dyn std::error::Error + 'static)), |e| {
+            e.source()
+        });
+        let lost = chain
+            .into_iter()
+            .any(|e| e.is::<mj_ilc::plant::PlantLost>());
+        Failure {
+            code: if lost { 1 } else { 2 },
+            message: e.to_string(),
+        }
+    }
 }
 
 /// Starts the result set of `out` (see `report::ResultSet`): an output folder that cannot be used

@@ -6,7 +6,6 @@ use clap::Args;
 use serde::Serialize;
 
 use mj_ilc::experiment::Status;
-use mj_ilc::plant::PlantFactory;
 use mj_ilc::report::{self, plots};
 use mj_ilc::studies::robustness::{PlantCase, Robustness, RobustnessRow, StudyPlant};
 

@@ -7,7 +7,6 @@ use clap::Args;
 
 use mj_ilc::control::Controller;
 use mj_ilc::experiment::{self, Status};
-use mj_ilc::plant::PlantFactory;
 use mj_ilc::report::video::MotionOptions;
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary, VideoOutcome, VIDEO_FILE};
 use mj_ilc::scenario::{Scenario, ValidScenario};
@@ -87,18 +86,17 @@ fn run_label(args: &RunArgs, scenario: &ValidScenario) -> String {
         .config
         .as_deref()
         .map_or_else(|| "paper's scenario".to_string(), file_name);
-    let plant = scenario
-        .plant
-        .model
-        .as_deref()
-        .map_or_else(|| "built-in two_link.xml".to_string(), file_name);
+    let plant = match (&scenario.plant.socket, &scenario.plant.model) {
+        (Some(address), _) => address.to_string(),
+        (None, Some(p)) => file_name(p),
+        (None, None) => "built-in two_link.xml".to_string(),
+    };
     format!("{scenario_name}, plant {plant}")
 }
 
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, args.model.as_deref())?;
     let (scenario, arm) = plant_and_defaults(&args.scenario, scenario)?;
-    let arm: Arc<dyn PlantFactory> = Arc::new(arm);
     // Every per-joint value is checked against the plant before anything is written.
     let plan = scenario
         .plan(arm.info())
@@ -131,7 +129,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         progress.set(stats.k, format!("RMS {:.3e} rad", stats.rms_error));
         files.observe(stats, trace);
     })
-    .map_err(Failure::input)?;
+    .map_err(Failure::run)?;
     progress.finish();
     for w in &result.warnings {
         errln!("warning: {w}");

@@ -79,6 +79,20 @@ pub struct ScenarioArgs {
     /// (no update further into the limit), clip (d̂ clipped to the limits) [default: none]
     #[arg(long, value_name = "HOW", value_enum)]
     anti_windup: Option<AntiWindup>,
+
+    /// Drive a plant served by another process instead of a model file: unix:PATH or
+    /// tcp:HOST:PORT, protocol 1 (docs/reference/socket-protocol.md); needs --nominal
+    #[arg(long, value_name = "ADDRESS")]
+    plant_socket: Option<String>,
+
+    /// How long the socket plant's answer is awaited, s [default: 10]
+    #[arg(long, value_name = "SECONDS", value_parser = positive_number, requires = "plant_socket")]
+    plant_timeout: Option<f64>,
+
+    /// The controller's nominal model (nominal.model): an MJCF, URDF or .json chain file of the
+    /// plant's joints [default: the paper's closed form on a two-joint arm, else the plant's own]
+    #[arg(long, value_name = "FILE")]
+    nominal: Option<PathBuf>,
 }
 
 /// Where a command writes, and whether it draws.
@@ -190,6 +204,20 @@ pub fn with_flags(args: &ScenarioArgs, model: Option<&Path>) -> Result<Scenario,
     if args.no_model_limits {
         s.limits.from_models = false;
     }
+    if let Some(text) = &args.plant_socket {
+        let address = text
+            .parse()
+            .map_err(|e| Failure::input(format!("--plant-socket {e}")))?;
+        s.plant.socket = Some(address);
+        // The plant is the one served there, whatever model the file names.
+        s.plant.model = None;
+    }
+    if let Some(t) = args.plant_timeout {
+        s.plant.timeout = Some(t);
+    }
+    if let Some(nominal) = &args.nominal {
+        s.nominal.model = Some(nominal.clone());
+    }
     Ok(s)
 }
 
@@ -210,6 +238,10 @@ pub fn validated(args: &ScenarioArgs, s: Scenario) -> Result<ValidScenario, Fail
                 Some("--anti-windup".to_string())
             }
             "limits.tau_max" if args.tau_max.is_some() => Some("--tau-max".to_string()),
+            "plant.timeout" if args.plant_timeout.is_some() => Some("--plant-timeout".to_string()),
+            "nominal.model" if args.plant_socket.is_some() && args.nominal.is_none() => {
+                Some("--nominal".to_string())
+            }
             _ => None,
         };
         match (flag, &args.config) {

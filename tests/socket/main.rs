@@ -1,0 +1,10 @@
+//! A plant over a socket (protocol 1): runs against the reference servers equal the in-process
+//! runs, every fault has its exit code and leaves no result, and the studies run over a socket.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod equality;
+mod faults;
+mod servers;
+mod studies;
