@@ -96,6 +96,9 @@ pub enum BenchError {
     /// The plant has no bare stepping loop to measure the co-simulation against.
     #[error(transparent)]
     Plant(#[from] PlantError),
+    /// The socket of [`socket_speeds`] could not be made.
+    #[error("the benchmark's socket: {0}")]
+    Socket(#[from] std::io::Error),
     /// The scenario diverges, so its runs do not measure the loop.
     #[error("the benchmark scenario diverged in iteration {k}")]
     Diverged {
@@ -188,6 +191,87 @@ pub fn loop_speeds(
         default_run,
         analytic,
         checked,
+    })
+}
+
+/// Wall times of whole runs of a scenario on a plant in-process and on the same plant over a
+/// UNIX socket.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SocketBench {
+    /// Iterations per run.
+    pub iterations: usize,
+    /// Steps per iteration.
+    pub steps: usize,
+    /// Joints of the plant.
+    pub joints: usize,
+    /// Runs of each measurement.
+    pub repeat: usize,
+    /// The co-simulation on the plant in this process.
+    pub in_process: Timing,
+    /// The same co-simulation with the plant served over a UNIX socket by
+    /// [`crate::plant::socket::serve`] on another thread of this process (one connection per run).
+    pub socket: Timing,
+}
+
+impl SocketBench {
+    /// What the socket adds per step, s: of the fastest runs, and of the medians.
+    pub fn added_per_step(&self) -> Timing {
+        let steps = (self.steps * self.iterations) as f64;
+        Timing {
+            median: (self.socket.median - self.in_process.median) / steps,
+            fastest: (self.socket.fastest - self.in_process.fastest) / steps,
+        }
+    }
+}
+
+/// Measures `scenario` on plants of `arm` in this process and over a UNIX socket (a temporary
+/// one, served by [`crate::plant::socket::serve`] on another thread), `repeat` runs of each,
+/// alternating. The two runs are the same to the bit; only the time differs.
+///
+/// # Errors
+/// `repeat` 0; the socket cannot be made; the scenario does not fit the plant or diverges.
+pub fn socket_speeds(
+    scenario: &ValidScenario,
+    arm: &std::sync::Arc<dyn PlantFactory>,
+    repeat: usize,
+) -> Result<SocketBench, BenchError> {
+    use crate::plant::socket::{self, Listener, SocketAddress, SocketArm};
+    if repeat == 0 || repeat > MAX_REPEAT {
+        return Err(BenchError::BadRepeat { repeat });
+    }
+    let dir = tempfile::tempdir()?;
+    let address = SocketAddress::Unix(dir.path().join("bench.sock"));
+    let listener = Listener::bind(&address)?;
+    let options = scenario.plan(arm.info()).map_err(RunError::from)?.plant;
+    let served = std::sync::Arc::clone(arm);
+    // One connection per run: the server ends after the last.
+    let server = std::thread::spawn(move || -> std::io::Result<()> {
+        for _ in 0..repeat {
+            let stream = listener.accept()?;
+            // A failed connection fails its run, which reports it.
+            let _ = socket::serve(stream, |_| Ok(served.plant(options)?));
+        }
+        Ok(())
+    });
+    let timeout = socket::timeout_of(socket::DEFAULT_TIMEOUT).unwrap_or_default();
+    let remote = SocketArm::new(address, timeout, arm.info().clone());
+    let (mut local, mut over) = (Vec::new(), Vec::new());
+    for _ in 0..repeat {
+        local.push(timed(|| {
+            completed(checked_run::run_outcome(scenario, arm.as_ref(), &mut |_, _| {})?)
+        })?);
+        over.push(timed(|| {
+            completed(checked_run::run_outcome(scenario, &remote, &mut |_, _| {})?)
+        })?);
+    }
+    server.join().unwrap_or(Ok(()))?;
+    Ok(SocketBench {
+        iterations: scenario.iterations,
+        steps: scenario.steps(),
+        joints: arm.info().dof(),
+        repeat,
+        in_process: Timing::of(local),
+        socket: Timing::of(over),
     })
 }
 

@@ -33,6 +33,12 @@ pub struct BenchArgs {
     #[arg(long)]
     process: bool,
 
+    /// Measure the socket instead: the scenario's plant served over a UNIX socket (protocol 1,
+    /// by the server of examples/socket_plant.rs on another thread) against the same plant in
+    /// this process; per step, and what the socket adds
+    #[arg(long, conflicts_with_all = ["sweep", "process"])]
+    socket: bool,
+
     /// Load the scenario's plant and step it bare for the scenario's iterations × steps, then
     /// exit, printing nothing: the other process `--process` times
     #[arg(long, hide = true)]
@@ -64,6 +70,11 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
         return crate::bench_process::bench_process(&args.scenario, args.repeat);
     }
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
+    if args.socket {
+        let speeds = bench::socket_speeds(&scenario, &arm, args.repeat).map_err(Failure::run)?;
+        outp!("{}", report::tables::socket_bench_text(&speeds));
+        return Ok(());
+    }
     let set = result_set(&args.out)?;
     let speeds = bench::loop_speeds(&scenario, arm.as_ref(), args.repeat).map_err(|e| match e {
         // A diverging scenario measures nothing: exit 3, as every command for a divergence.

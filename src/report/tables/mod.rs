@@ -129,6 +129,39 @@ pub(super) fn padded(text: &str, width: usize) -> String {
     format!("{text:<0$}", width + marks)
 }
 
+/// The socket's cost: the run in-process and over a UNIX socket, per step, and what the socket
+/// adds per step.
+pub fn socket_bench_text(b: &crate::studies::bench::SocketBench) -> String {
+    let steps = (b.steps * b.iterations) as f64;
+    let mut out = format!(
+        "{} iterations × {} steps, {} joints, {} runs of each (fastest, median per step):\n",
+        b.iterations, b.steps, b.joints, b.repeat
+    );
+    let added = b.added_per_step();
+    for (name, fastest, median) in [
+        (
+            "loop on the plant in this process",
+            b.in_process.fastest / steps,
+            b.in_process.median / steps,
+        ),
+        (
+            "the same plant over a UNIX socket",
+            b.socket.fastest / steps,
+            b.socket.median / steps,
+        ),
+        ("the socket adds", added.fastest, added.median),
+    ] {
+        let _ = writeln!(
+            out,
+            "  {} {:>8.2} µs/step  ({:.2} µs/step)",
+            padded(name, 36),
+            fastest * 1e6,
+            median * 1e6
+        );
+    }
+    out
+}
+
 /// The loop's speed: per measurement its median time, time per step and speed over real time,
 /// and its fastest time; the time to write a run's files (`writing`: median seconds and figure
 /// count), if measured; and, of the fastest runs and of the medians, the time per step of the
