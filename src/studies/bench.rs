@@ -258,7 +258,11 @@ pub fn socket_speeds(
     let (mut local, mut over) = (Vec::new(), Vec::new());
     for _ in 0..repeat {
         local.push(timed(|| {
-            completed(checked_run::run_outcome(scenario, arm.as_ref(), &mut |_, _| {})?)
+            completed(checked_run::run_outcome(
+                scenario,
+                arm.as_ref(),
+                &mut |_, _| {},
+            )?)
         })?);
         over.push(timed(|| {
             completed(checked_run::run_outcome(scenario, &remote, &mut |_, _| {})?)

@@ -182,7 +182,8 @@ fn example_scenarios_run() {
         let (s, _) = mj_ilc::analysis::arm_defaults::fill(&s, model.info(), false)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         let s = s.validate().unwrap();
-        let r = checked_run::run_scenario(&s, model.as_ref(), DhatCheck::Sparse, &mut |_, _| {}).unwrap();
+        let r = checked_run::run_scenario(&s, model.as_ref(), DhatCheck::Sparse, &mut |_, _| {})
+            .unwrap();
         assert!(r.outcome.divergence.is_none(), "{}", p.display());
         n += 1;
     }

@@ -127,7 +127,7 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
     }
     if options.measure {
         errln!(
-            "measuring: the eta-limit bisection over {}-iteration MuJoCo runs (--no-measure skips it)",
+            "measuring: the eta-limit bisection over {}-iteration runs on the plant (--no-measure skips it)",
             args.horizon
         );
     }

@@ -18,6 +18,8 @@ mod bench_sweep;
 mod chain;
 mod conditions;
 mod defaults;
+mod failure;
+mod flag_values;
 mod init;
 mod laws;
 mod lifted;
@@ -32,6 +34,7 @@ mod sweep;
 mod sweep_merge;
 mod sweep_share;
 
+pub use failure::Failure;
 pub use scenario_args::{
     build_scenario, in_config, validated, with_flags, OutputArgs, ScenarioArgs,
 };
@@ -116,41 +119,6 @@ enum Command {
     /// lengths, the gains' signs, noise.seed given, ...) are the reader's alone: it can refuse a
     /// file the schema accepts, and then names the key.
     Schema(schema::SchemaArgs),
-}
-
-/// A failure, with the exit code it maps to.
-pub struct Failure {
-    code: u8,
-    message: String,
-}
-
-impl Failure {
-    pub fn input(message: impl ToString) -> Self {
-        Failure {
-            code: 2,
-            message: message.to_string(),
-        }
-    }
-    pub fn output(message: impl ToString) -> Self {
-        Failure {
-            code: 1,
-            message: message.to_string(),
-        }
-    }
-    /// A run or study that could not go on: exit 1 if the plant was lost (a plant in another
-    /// process that cannot be reached or stopped answering), else 2 (what was asked does not fit).
-    pub fn run(e: impl std::error::Error + 'static) -> Self {
-        let chain = std::iter::successors(Some(&e as &(dyn std::error::Error + 'static)), |e| {
-            e.source()
-        });
-        let lost = chain
-            .into_iter()
-            .any(|e| e.is::<mj_ilc::plant::PlantLost>());
-        Failure {
-            code: if lost { 1 } else { 2 },
-            message: e.to_string(),
-        }
-    }
 }
 
 /// Starts the result set of `out` (see `report::ResultSet`): an output folder that cannot be used

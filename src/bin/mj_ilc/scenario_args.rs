@@ -6,6 +6,7 @@ use clap::Args;
 
 use mj_ilc::scenario::{AntiWindup, Law, LawName, PerJoint, Scenario, ValidScenario};
 
+pub use crate::flag_values::{positive_count, positive_number};
 use crate::Failure;
 
 /// The scenario: a file, and flags that override it.
@@ -106,35 +107,6 @@ pub struct OutputArgs {
     /// Skip the figures (PNG and SVG); everything else is still written
     #[arg(long)]
     pub no_plots: bool,
-}
-
-/// A flag's value that is not what the flag takes, by what it should have been (clap prints it
-/// after the flag's name).
-#[derive(Debug, thiserror::Error)]
-pub enum FlagValue {
-    #[error("{value} is not allowed: expected a finite number > 0")]
-    Positive { value: String },
-    #[error("'{text}' is not a number: expected a finite number > 0")]
-    Number { text: String },
-    #[error("'{text}' is not allowed: expected a whole number >= 1")]
-    Count { text: String },
-}
-
-fn positive_number(s: &str) -> Result<f64, FlagValue> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(FlagValue::Positive {
-            value: mj_ilc::format::number(v),
-        }),
-        Err(_) => Err(FlagValue::Number { text: s.into() }),
-    }
-}
-
-pub fn positive_count(s: &str) -> Result<usize, FlagValue> {
-    match s.trim().parse::<usize>() {
-        Ok(v) if v > 0 => Ok(v),
-        _ => Err(FlagValue::Count { text: s.into() }),
-    }
 }
 
 /// The scenario of the file (or the paper's), with the flags applied, validated. A bad value from

@@ -74,7 +74,7 @@ pub fn lifted_text(plant: &str, l: &Lifted) -> String {
         row(
             &mut out,
             &format!(
-                "measured: MuJoCo runs bounded over {} iterations",
+                "measured: the plant's runs bounded over {} iterations",
                 o.horizon
             ),
             &|_, lead| {
@@ -220,13 +220,13 @@ fn disagreements(lead: &Lead) -> Vec<String> {
     if let (Some([p, p_hi]), Some(m)) = (d.eta_max_predicted_bracket, lead.measured.as_ref()) {
         if p == m.bounded && p_hi == m.unbounded {
             out.push(format!(
-                "the linear map's run and the MuJoCo runs change from bounded to not between the \
+                "the linear map's run and the plant's runs change from bounded to not between the \
                  same two probes, η = {p:.4} and {p_hi:.4}: the plant behaves as its \
                  linearisation along the reference"
             ));
         } else {
             out.push(format!(
-                "the linear map's run is bounded up to η = {p:.4}, the MuJoCo runs up to {:.4} \
+                "the linear map's run is bounded up to η = {p:.4}, the plant's runs up to {:.4} \
                  ({:+.1} %)",
                 m.bounded,
                 (p / m.bounded - 1.0) * 100.0
