@@ -10,8 +10,9 @@ use crate::studies::checked_run::{CheckedRun, RunWarning};
 
 /// Version of the layout of `summary.json`: 2 added `schema_version` and `provenance`, and
 /// `null` entries in `dhat_error` (iterations the d̂ check skipped); 3 added `joints` (each
-/// driven joint's drive and torque limit with its source) and `torque_limits_from`.
-pub const SUMMARY_SCHEMA_VERSION: u32 = 3;
+/// driven joint's drive and torque limit with its source) and `torque_limits_from`; 4 added
+/// `plant_simulator`.
+pub const SUMMARY_SCHEMA_VERSION: u32 = 4;
 
 /// The content of `summary.json` (schema in docs/guide/output.md).
 #[derive(Debug, Clone, Serialize)]
@@ -22,8 +23,11 @@ pub struct Summary<'a> {
     pub provenance: Provenance,
     /// The MuJoCo library's version string.
     pub mujoco_version: String,
-    /// The plant's MJCF path (or `builtin:models/two_link.xml`).
+    /// The plant's MJCF path (or `builtin:models/two_link.xml`, or a socket plant's address).
     pub model: String,
+    /// What stepped the plant: `MuJoCo` and its version, the analytic RK4 arm, or a `socket
+    /// plant` and its protocol (the plant's simulator is then its own, unknown to the tool).
+    pub plant_simulator: crate::plant::Simulator,
     /// Every parameter of the run.
     pub scenario: &'a Scenario,
     /// `"completed"`, `"diverging"` (the RMS error grew past 10× its minimum) or `"diverged"`
@@ -77,6 +81,7 @@ impl<'a> Summary<'a> {
             provenance: Provenance::collect(arm, study.nominal.as_ref()),
             mujoco_version: crate::mujoco::version_string(),
             model: arm.name.clone(),
+            plant_simulator: arm.simulator.clone(),
             scenario,
             status: outcome.status(),
             best_k: outcome.best().map(|b| b.0),

@@ -224,15 +224,19 @@ impl SocketBench {
     }
 }
 
-/// Measures `scenario` on plants of `arm` in this process and over a UNIX socket (a temporary
-/// one, served by [`crate::plant::socket::serve`] on another thread), `repeat` runs of each,
-/// alternating. The two runs are the same to the bit; only the time differs.
+/// Measures `scenario` on plants of `arm` in this process and over a socket, `repeat` runs of
+/// each, alternating: over `remote` if given (a plant another process serves, which should be
+/// `arm`'s), else over a temporary UNIX socket served by [`crate::plant::socket::serve`] on
+/// another thread (one connection per run). With the reference server the two runs are the same
+/// to the bit; only the time differs.
 ///
 /// # Errors
-/// `repeat` 0; the socket cannot be made; the scenario does not fit the plant or diverges.
+/// `repeat` 0; the socket cannot be made; the scenario does not fit the plant or diverges; the
+/// remote plant is lost.
 pub fn socket_speeds(
     scenario: &ValidScenario,
     arm: &std::sync::Arc<dyn PlantFactory>,
+    remote: Option<&dyn PlantFactory>,
     repeat: usize,
 ) -> Result<SocketBench, BenchError> {
     use crate::plant::socket::{self, Listener, SocketAddress, SocketArm};
@@ -240,21 +244,29 @@ pub fn socket_speeds(
         return Err(BenchError::BadRepeat { repeat });
     }
     let dir = tempfile::tempdir()?;
-    let address = SocketAddress::Unix(dir.path().join("bench.sock"));
-    let listener = Listener::bind(&address)?;
-    let options = scenario.plan(arm.info()).map_err(RunError::from)?.plant;
-    let served = std::sync::Arc::clone(arm);
-    // One connection per run: the server ends after the last.
-    let server = std::thread::spawn(move || -> std::io::Result<()> {
-        for _ in 0..repeat {
-            let stream = listener.accept()?;
-            // A failed connection fails its run, which reports it.
-            let _ = socket::serve(stream, |_| Ok(served.plant(options)?));
+    let mut server = None;
+    let served;
+    let over_socket: &dyn PlantFactory = match remote {
+        Some(remote) => remote,
+        None => {
+            let address = SocketAddress::Unix(dir.path().join("bench.sock"));
+            let listener = Listener::bind(&address)?;
+            let options = scenario.plan(arm.info()).map_err(RunError::from)?.plant;
+            let local = std::sync::Arc::clone(arm);
+            // One connection per run: the server ends after the last.
+            server = Some(std::thread::spawn(move || -> std::io::Result<()> {
+                for _ in 0..repeat {
+                    let stream = listener.accept()?;
+                    // A failed connection fails its run, which reports it.
+                    let _ = socket::serve(stream, |_| Ok(local.plant(options)?));
+                }
+                Ok(())
+            }));
+            let timeout = socket::timeout_of(socket::DEFAULT_TIMEOUT).unwrap_or_default();
+            served = SocketArm::new(address, timeout, arm.info().clone());
+            &served
         }
-        Ok(())
-    });
-    let timeout = socket::timeout_of(socket::DEFAULT_TIMEOUT).unwrap_or_default();
-    let remote = SocketArm::new(address, timeout, arm.info().clone());
+    };
     let (mut local, mut over) = (Vec::new(), Vec::new());
     for _ in 0..repeat {
         local.push(timed(|| {
@@ -265,10 +277,16 @@ pub fn socket_speeds(
             )?)
         })?);
         over.push(timed(|| {
-            completed(checked_run::run_outcome(scenario, &remote, &mut |_, _| {})?)
+            completed(checked_run::run_outcome(
+                scenario,
+                over_socket,
+                &mut |_, _| {},
+            )?)
         })?);
     }
-    server.join().unwrap_or(Ok(()))?;
+    if let Some(server) = server {
+        server.join().unwrap_or(Ok(()))?;
+    }
     Ok(SocketBench {
         iterations: scenario.iterations,
         steps: scenario.steps(),

@@ -6,5 +6,6 @@ mod common;
 
 mod equality;
 mod faults;
+mod no_allocation;
 mod servers;
 mod studies;

@@ -319,7 +319,7 @@ fn a_case_summary_records_its_provenance() {
     .unwrap();
     ok(&sweep(dir.path(), &["run", "s.json", "--out", "out"], &[]));
     let summary = common::summary(&dir.path().join("out/cases/0"));
-    assert_eq!(summary["schema_version"], 3);
+    assert_eq!(summary["schema_version"], 4);
     let p = &summary["provenance"];
     let want: String = Sha256::digest(std::fs::read(&plant).unwrap())
         .iter()

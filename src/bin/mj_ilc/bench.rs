@@ -3,10 +3,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use std::sync::Arc;
+
 use clap::Args;
 
 use mj_ilc::experiment::{IterationStats, Trace};
+use mj_ilc::plant::PlantFactory;
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary};
+use mj_ilc::scenario::ValidScenario;
 use mj_ilc::studies::bench::{self, BenchError};
 use mj_ilc::studies::checked_run::{self, DhatCheck};
 
@@ -35,7 +39,8 @@ pub struct BenchArgs {
 
     /// Measure the socket instead: the scenario's plant served over a UNIX socket (protocol 1,
     /// by the server of examples/socket_plant.rs on another thread) against the same plant in
-    /// this process; per step, and what the socket adds
+    /// this process; with --plant-socket, that plant against its nominal file in this process;
+    /// per step, and what the socket adds
     #[arg(long, conflicts_with_all = ["sweep", "process"])]
     socket: bool,
 
@@ -46,6 +51,19 @@ pub struct BenchArgs {
 
     #[command(flatten)]
     scenario: ScenarioArgs,
+}
+
+/// The scenario's nominal model file as a plant in this process: what a socket plant serving
+/// that file is measured against.
+fn in_process_nominal(scenario: &ValidScenario) -> Result<Arc<dyn PlantFactory>, Failure> {
+    let local = scenario
+        .with(|s| {
+            s.plant.model = s.nominal.model.clone();
+            s.plant.socket = None;
+            s.plant.timeout = None;
+        })
+        .map_err(Failure::input)?;
+    local.load_plant().map_err(Failure::input)
 }
 
 pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
@@ -71,7 +89,13 @@ pub fn bench(args: &BenchArgs) -> Result<(), Failure> {
     }
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
     if args.socket {
-        let speeds = bench::socket_speeds(&scenario, &arm, args.repeat).map_err(Failure::run)?;
+        // Over a server of the user's (--plant-socket): against the nominal file in-process.
+        let (local, remote) = match &scenario.plant.socket {
+            Some(_) => (in_process_nominal(&scenario)?, Some(arm.as_ref())),
+            None => (Arc::clone(&arm), None),
+        };
+        let speeds =
+            bench::socket_speeds(&scenario, &local, remote, args.repeat).map_err(Failure::run)?;
         outp!("{}", report::tables::socket_bench_text(&speeds));
         return Ok(());
     }

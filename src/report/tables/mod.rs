@@ -145,7 +145,7 @@ pub fn socket_bench_text(b: &crate::studies::bench::SocketBench) -> String {
             b.in_process.median / steps,
         ),
         (
-            "the same plant over a UNIX socket",
+            "the same plant over the socket",
             b.socket.fastest / steps,
             b.socket.median / steps,
         ),
