@@ -249,11 +249,12 @@ fn with_norm_optimal(mut shape: serde_json::Value) -> serde_json::Value {
 
 /// The top-level keys of a `summary.json` (`report::Summary`, checked against a written one by a
 /// test).
-pub const SUMMARY_KEYS: [&str; 17] = [
+pub const SUMMARY_KEYS: [&str; 18] = [
     "schema_version",
     "provenance",
     "mujoco_version",
     "model",
+    "plant_simulator",
     "scenario",
     "status",
     "best_k",

@@ -51,15 +51,25 @@ fn start(mut command: Command) -> Server {
 
 /// The Rust reference server, serving `model` at `address`.
 pub fn rust_server(model: &Path, address: &str, extra: &[&str]) -> Server {
-    // Test binaries are in target/<profile>/deps; `cargo test` builds the examples beside them.
+    // Test binaries are in target/<profile>/deps; `cargo test` builds the examples beside them;
+    // `cargo test --test socket` alone does not: then it is built here.
     let exe = std::env::current_exe().unwrap();
-    let bin = exe
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("examples/socket_plant");
-    assert!(bin.exists(), "{} is built by cargo test", bin.display());
+    let profile_dir = exe.parent().unwrap().parent().unwrap();
+    let bin = profile_dir.join("examples/socket_plant");
+    if !bin.exists() {
+        let mut cargo = Command::new(env!("CARGO"));
+        cargo
+            .args(["build", "--example", "socket_plant"])
+            .current_dir(root());
+        if profile_dir.file_name().is_some_and(|n| n == "release") {
+            cargo.arg("--release");
+        }
+        assert!(
+            cargo.status().unwrap().success(),
+            "cargo builds the example"
+        );
+    }
+    assert!(bin.exists(), "{} is built", bin.display());
     let mut c = Command::new(bin);
     c.arg(model).arg(address).args(extra);
     start(c)
