@@ -156,10 +156,40 @@ impl DobIlc {
         self.learner.estimates()
     }
 
+    /// Starts from the learned d̂ `dhat` (one column per sample, N·m) instead of zero: a trial
+    /// played, or learned from, after earlier ones.
+    ///
+    /// # Errors
+    /// `dhat` is not n × (N + 1); nothing is changed.
+    pub fn set_estimate(&mut self, dhat: &DMatrix<f64>) -> Result<(), EstimateShape> {
+        let expected = self.learner.estimates().shape();
+        if self.learner.set_estimates(dhat) {
+            Ok(())
+        } else {
+            Err(EstimateShape {
+                expected,
+                found: dhat.shape(),
+            })
+        }
+    }
+
     /// The nominal model.
     pub fn model_mut(&mut self) -> &mut dyn NominalModel {
         self.model.as_mut()
     }
+}
+
+/// A learned d̂ of another size than the controller's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "a learned d̂ of {} joints × {} samples; this controller has {} × {}",
+    found.0, found.1, expected.0, expected.1
+)]
+pub struct EstimateShape {
+    /// (joints, samples) the controller has.
+    pub expected: (usize, usize),
+    /// (joints, samples) given.
+    pub found: (usize, usize),
 }
 
 /// Checks the parts against the model's `n` joints and one another; returns N.

@@ -183,6 +183,16 @@ impl Learner {
         &self.dhat
     }
 
+    /// Sets d̂ (a learned signal from an earlier trial); `false`, and nothing changed, if it is
+    /// not n × (N + 1).
+    pub(crate) fn set_estimates(&mut self, dhat: &DMatrix<f64>) -> bool {
+        if dhat.shape() != self.dhat.shape() {
+            return false;
+        }
+        self.dhat.copy_from(dhat);
+        true
+    }
+
     /// The record being filled.
     pub(crate) fn record_mut(&mut self) -> &mut Record {
         &mut self.record

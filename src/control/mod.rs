@@ -15,7 +15,7 @@ mod qfilter;
 
 pub use closed_loop::ClosedLoopStep;
 pub use feedback::{FeedbackForm, FeedbackGains, FeedbackInput, FeedbackLaw};
-pub use ilc::{ControllerError, DobIlc, DobIlcParts, Feedforward};
+pub use ilc::{ControllerError, DobIlc, DobIlcParts, EstimateShape, Feedforward};
 pub use laws::{
     high_frequency_mismatch, minimise, switch_to_robust, Cost, InverseModelLaw, NoLearning,
     NormOptimalError, NormOptimalLaw, NormOptimalWeights, PaperLaw, SolveReport,

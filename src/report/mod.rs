@@ -15,6 +15,7 @@ mod table;
 #[doc(hidden)]
 pub mod tables;
 pub mod trace_csv;
+pub mod trial_log;
 pub mod video;
 mod write;
 

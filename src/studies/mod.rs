@@ -11,3 +11,4 @@ pub mod compare;
 pub mod eta_limit;
 pub mod lifted;
 pub mod robustness;
+pub mod trial;

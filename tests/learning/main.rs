@@ -6,3 +6,4 @@ mod common;
 mod learning_laws;
 mod norm_optimal;
 mod robustness;
+mod trial_loop;

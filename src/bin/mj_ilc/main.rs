@@ -33,6 +33,7 @@ mod schema;
 mod sweep;
 mod sweep_merge;
 mod sweep_share;
+mod trial;
 
 pub use failure::Failure;
 pub use scenario_args::{
@@ -109,6 +110,14 @@ enum Command {
     /// start, travel, disturbance and η that `mj_ilc --model FILE` decides for it. `mj_ilc
     /// --config FILE` then gives the same run, to the bit.
     Init(init::InitArgs),
+    /// Plays one trial as a robot would: law (16) with a given learned feed-forward on the
+    /// scenario's plant (in-process or over a socket), its log written
+    /// (docs/guide/on-the-robot.md).
+    #[command(allow_negative_numbers = true)]
+    Trial(trial::TrialArgs),
+    /// One learning step from a trial's log: the next feed-forward, and its account beside it.
+    #[command(allow_negative_numbers = true)]
+    Learn(trial::LearnArgs),
     /// Prints the JSON Schema (draft 2020-12) of a scenario file, for an editor to check them.
     ///
     /// The schema is generated from the types the reader parses into: every key, its type,
@@ -194,6 +203,8 @@ fn main() -> ExitCode {
         Some(Command::Init(args)) => init::init(args),
         Some(Command::Schema(args)) => schema::schema(args),
         Some(Command::Sweep(args)) => sweep::sweep(args),
+        Some(Command::Trial(args)) => trial::trial(args),
+        Some(Command::Learn(args)) => trial::learn(args),
         #[cfg(feature = "render")]
         Some(Command::Render(args)) => render::render(args),
     });

@@ -1,0 +1,158 @@
+//! `mj_ilc trial` and `mj_ilc learn`: the loop on a robot, one trial and one learning step at a
+//! time, through files (docs/guide/on-the-robot.md).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use mj_ilc::report::trial_log::{self, LogError};
+use mj_ilc::studies::trial::{self, TrialError};
+
+use crate::{build_scenario, Failure, ScenarioArgs};
+
+#[derive(Debug, Args)]
+pub struct TrialArgs {
+    /// The learned feed-forward to play (t,dhat1..dhatn, as `learn` writes it) [default: d̂ = 0,
+    /// the first trial]
+    #[arg(long, value_name = "FILE")]
+    dhat: Option<PathBuf>,
+
+    /// Where the trial's log is written (t,q1..qn,dq1..dqn,tau1..taun)
+    #[arg(long, value_name = "FILE")]
+    log_out: PathBuf,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct LearnArgs {
+    /// The trial's log (t,q1..qn[,dq1..dqn],tau1..taun)
+    #[arg(long, value_name = "FILE")]
+    log: PathBuf,
+
+    /// The feed-forward the trial ran with [default: d̂ = 0, the first trial]
+    #[arg(long, value_name = "FILE")]
+    previous: Option<PathBuf>,
+
+    /// Where the next feed-forward is written (t,dhat1..dhatn); its account beside it, with
+    /// .json for the extension
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+fn failure(e: TrialError) -> Failure {
+    Failure::run(e)
+}
+
+fn log_failure(e: LogError) -> Failure {
+    Failure::input(e)
+}
+
+/// `mj_ilc trial`: one trial on the scenario's plant, its log written.
+pub fn trial(args: &TrialArgs) -> Result<(), Failure> {
+    let scenario = build_scenario(&args.scenario, None)?;
+    let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
+    let (n, samples) = (arm.info().dof(), scenario.steps() + 1);
+    let dhat = match &args.dhat {
+        Some(p) => {
+            Some(trial_log::read_feedforward(p, n, scenario.dt, samples).map_err(log_failure)?)
+        }
+        None => None,
+    };
+    let label = args
+        .dhat
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    let played = trial::play(
+        &scenario,
+        arm.as_ref(),
+        dhat.as_ref().map(|d| (d, label.as_str())),
+    )
+    .map_err(failure)?;
+    if played.stats.diverged {
+        return Err(Failure {
+            code: 3,
+            message: format!(
+                "the trial diverged at t = {} s; no log is written",
+                mj_ilc::format::number(*played.trace.t.last().unwrap_or(&0.0))
+            ),
+        });
+    }
+    trial_log::write_trial_log(&args.log_out, &played.trace).map_err(Failure::output)?;
+    outln!(
+        "trial: RMS error {:.5e} rad; wrote {} ({samples} samples)",
+        played.stats.rms_error,
+        args.log_out.display()
+    );
+    Ok(())
+}
+
+/// What `learn` writes beside the feed-forward.
+#[derive(Serialize)]
+struct Account<'a> {
+    format: u32,
+    law: &'static str,
+    log: &'a std::path::Path,
+    previous: Option<&'a std::path::Path>,
+    joints: usize,
+    samples: usize,
+    dt: f64,
+    /// The logged trial's RMS error, rad, from the q the controller saw.
+    trial_rms_error: f64,
+    /// Whether q̇ was derived from q (the log had no dq columns).
+    dq_derived: bool,
+    scenario: &'a mj_ilc::scenario::Scenario,
+}
+
+/// `mj_ilc learn`: one learning step from a trial's log.
+pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
+    let scenario = build_scenario(&args.scenario, None)?;
+    let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
+    let (n, samples, dt) = (arm.info().dof(), scenario.steps() + 1, scenario.dt);
+    let log = trial_log::read_trial_log(&args.log, n, dt, samples).map_err(log_failure)?;
+    let previous = match &args.previous {
+        Some(p) => Some(trial_log::read_feedforward(p, n, dt, samples).map_err(log_failure)?),
+        None => None,
+    };
+    let label = args
+        .previous
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    let step = trial::learn(
+        &scenario,
+        arm.info(),
+        &log.q,
+        &log.qd,
+        previous.as_ref().map(|d| (d, label.as_str())),
+    )
+    .map_err(failure)?;
+    let account = Account {
+        format: 1,
+        law: scenario.learning.law.name().as_str(),
+        log: &args.log,
+        previous: args.previous.as_deref(),
+        joints: n,
+        samples,
+        dt,
+        trial_rms_error: step.trial.rms_error,
+        dq_derived: log.qd_derived,
+        scenario: &scenario,
+    };
+    let json = args.out.with_extension("json");
+    trial_log::write_feedforward(&args.out, dt, &step.dhat).map_err(Failure::output)?;
+    mj_ilc::report::write_json(&json, &account).map_err(Failure::output)?;
+    outln!(
+        "learn: the trial's RMS error {:.5e} rad; wrote {} and {}",
+        step.trial.rms_error,
+        args.out.display(),
+        json.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,305 @@
+//! The files of a trial-by-trial loop (`docs/guide/on-the-robot.md`): a trial's log
+//! (`t,q1..qn,dq1..dqn,tau1..taun`, format 1) and a learned feed-forward (`t,dhat1..dhatn`), CSV
+//! with every number in the shortest digits that read back to the same f64. Both are read
+//! strictly: a header that is not the format, a row of another length, a time off the
+//! scenario's grid or a number that is not finite is refused, naming the file and the line.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use nalgebra::DMatrix;
+
+use super::write::write_via_temp;
+use super::OutputError;
+use crate::experiment::Trace;
+
+/// The first line of a trial log this tool writes (optional when read; if present, its format
+/// must be 1).
+pub const LOG_FORMAT_LINE: &str = "# mj_ilc trial log, format 1";
+
+/// A time may be off its sample's i·dt by this fraction of dt.
+pub const TIME_TOLERANCE: f64 = 1e-2;
+
+/// Why a log or a feed-forward file cannot be read.
+#[derive(Debug, thiserror::Error)]
+#[error("{}{}: {what}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct LogError {
+    /// The file.
+    pub path: PathBuf,
+    /// The line (from 1), if one is at fault.
+    pub line: Option<usize>,
+    /// What is wrong, and what was expected.
+    pub what: String,
+}
+
+/// A trial's log as read: q and q̇ (n rows, one column per sample) and τ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialLog {
+    /// Joint positions, rad (m).
+    pub q: DMatrix<f64>,
+    /// Joint velocities, rad/s (m/s): the log's, or derived from q if it has none.
+    pub qd: DMatrix<f64>,
+    /// The torque the controller applied, N·m (N).
+    pub tau: DMatrix<f64>,
+    /// Whether q̇ was derived from q (the log had no `dq` columns).
+    pub qd_derived: bool,
+}
+
+fn push_row(out: &mut String, t: f64, values: impl Iterator<Item = f64>) {
+    out.push_str(ryu::Buffer::new().format(t));
+    for v in values {
+        out.push(',');
+        out.push_str(ryu::Buffer::new().format(v));
+    }
+    out.push('\n');
+}
+
+/// The columns of a log of `n` joints, with or without `dq`.
+fn log_columns(n: usize, with_dq: bool) -> Vec<String> {
+    let mut c = vec!["t".to_string()];
+    let prefixes: &[&str] = if with_dq {
+        &["q", "dq", "tau"]
+    } else {
+        &["q", "tau"]
+    };
+    for p in prefixes {
+        c.extend((1..=n).map(|j| format!("{p}{j}")));
+    }
+    c
+}
+
+/// Writes `trace` as a trial log at `path` (through a temporary file).
+///
+/// # Errors
+/// The file cannot be written.
+pub fn write_trial_log(path: &Path, trace: &Trace) -> Result<(), OutputError> {
+    let n = trace.joints();
+    let mut out = format!("{LOG_FORMAT_LINE}\n{}\n", log_columns(n, true).join(","));
+    for i in 0..trace.len() {
+        let row = trace
+            .q
+            .get(i)
+            .iter()
+            .chain(trace.qd.get(i))
+            .chain(trace.tau.get(i))
+            .copied();
+        push_row(&mut out, trace.t[i], row);
+    }
+    write_via_temp(path, |tmp| std::fs::write(tmp, out.as_bytes()))
+}
+
+/// Writes the feed-forward `dhat` (n rows, one column per sample at `dt`) at `path`.
+///
+/// # Errors
+/// The file cannot be written.
+pub fn write_feedforward(path: &Path, dt: f64, dhat: &DMatrix<f64>) -> Result<(), OutputError> {
+    let mut out = String::from("t");
+    for j in 1..=dhat.nrows() {
+        let _ = write!(out, ",dhat{j}");
+    }
+    out.push('\n');
+    for (i, col) in dhat.column_iter().enumerate() {
+        push_row(&mut out, i as f64 * dt, col.iter().copied());
+    }
+    write_via_temp(path, |tmp| std::fs::write(tmp, out.as_bytes()))
+}
+
+/// The rows of a CSV file at `path` after its header, each with its line number, checked to be
+/// `columns` wide, finite, at t = i·dt, `samples` of them.
+fn rows(
+    path: &Path,
+    text: &str,
+    columns: usize,
+    dt: f64,
+    samples: usize,
+    first_line: usize,
+) -> Result<Vec<Vec<f64>>, LogError> {
+    let bad = |line: Option<usize>, what: String| LogError {
+        path: path.to_path_buf(),
+        line,
+        what,
+    };
+    let mut out = Vec::with_capacity(samples);
+    let mut last = first_line;
+    for (k, line) in text.lines().enumerate().skip(first_line) {
+        let at = k + 1;
+        last = at;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let i = out.len();
+        if i == samples {
+            return Err(bad(
+                Some(at),
+                format!("more than the scenario's {samples} samples"),
+            ));
+        }
+        let row: Vec<f64> = line
+            .split(',')
+            .map(|f| f.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad(Some(at), "a field that is not a number".into()))?;
+        if row.len() != columns {
+            return Err(bad(
+                Some(at),
+                format!("{} fields; the header has {columns}", row.len()),
+            ));
+        }
+        if let Some(c) = row.iter().position(|v| !v.is_finite()) {
+            return Err(bad(
+                Some(at),
+                format!("field {} is not a finite number", c + 1),
+            ));
+        }
+        let t = i as f64 * dt;
+        if (row[0] - t).abs() > TIME_TOLERANCE * dt {
+            return Err(bad(
+                Some(at),
+                format!(
+                    "t = {} s; sample {i} is at {} s (one row per control sample, dt = {} s)",
+                    crate::format::number(row[0]),
+                    crate::format::number(t),
+                    crate::format::number(dt)
+                ),
+            ));
+        }
+        out.push(row);
+    }
+    if out.len() < samples {
+        return Err(bad(
+            Some(last),
+            format!(
+                "{} samples end here; the scenario has {samples} (i = 0..=N at dt = {} s)",
+                out.len(),
+                crate::format::number(dt)
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+fn read_text(path: &Path, samples: usize, columns: usize) -> Result<String, LogError> {
+    let max = (samples as u64 + 4) * (columns as u64 + 1) * 40 + 4096;
+    crate::files::read_text_bounded(path, max, "a CSV file").map_err(|e| LogError {
+        path: path.to_path_buf(),
+        line: None,
+        what: e.to_string(),
+    })
+}
+
+/// Reads the trial log at `path` of `n` joints and `samples` samples at `dt`. Without `dq`
+/// columns, q̇ is derived from q: central differences (q_{i+1} − q_{i−1}) / 2dt inside,
+/// one-sided at the two ends.
+///
+/// # Errors
+/// The file cannot be read, or is not a trial log of format 1 of these joints and samples (the
+/// error names the line).
+pub fn read_trial_log(
+    path: &Path,
+    n: usize,
+    dt: f64,
+    samples: usize,
+) -> Result<TrialLog, LogError> {
+    let text = read_text(path, samples, 3 * n + 1)?;
+    let bad = |line, what: String| LogError {
+        path: path.to_path_buf(),
+        line: Some(line),
+        what,
+    };
+    let mut lines = text.lines().enumerate();
+    let mut header = lines.next();
+    if let Some((_, first)) = header.filter(|(_, l)| l.starts_with('#')) {
+        if first.trim() != LOG_FORMAT_LINE {
+            return Err(bad(1, format!("{first:?}: expected {LOG_FORMAT_LINE:?}")));
+        }
+        header = lines.next();
+    }
+    let Some((h, header)) = header else {
+        return Err(bad(1, "no header".into()));
+    };
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let with_dq = names == log_columns(n, true);
+    if !with_dq && names != log_columns(n, false) {
+        return Err(bad(
+            h + 1,
+            format!(
+                "header {header:?}: expected {:?} (dq columns optional) for the scenario's {n} joints",
+                log_columns(n, true).join(",")
+            ),
+        ));
+    }
+    let width = if with_dq { 3 * n + 1 } else { 2 * n + 1 };
+    let rows = rows(path, &text, width, dt, samples, h + 1)?;
+    let column = |offset: usize| DMatrix::from_fn(n, samples, |j, i| rows[i][offset + j]);
+    let q = column(1);
+    let (qd, tau) = if with_dq {
+        (column(1 + n), column(1 + 2 * n))
+    } else {
+        (derived_velocity(&q, dt), column(1 + n))
+    };
+    Ok(TrialLog {
+        q,
+        qd,
+        tau,
+        qd_derived: !with_dq,
+    })
+}
+
+/// q̇ from q by central differences, one-sided at the ends.
+fn derived_velocity(q: &DMatrix<f64>, dt: f64) -> DMatrix<f64> {
+    let last = q.ncols().saturating_sub(1);
+    DMatrix::from_fn(q.nrows(), q.ncols(), |j, i| match i {
+        _ if last == 0 => 0.0,
+        0 => (q[(j, 1)] - q[(j, 0)]) / dt,
+        i if i == last => (q[(j, last)] - q[(j, last - 1)]) / dt,
+        i => (q[(j, i + 1)] - q[(j, i - 1)]) / (2.0 * dt),
+    })
+}
+
+/// Reads the feed-forward at `path`: `t,dhat1..dhatn`, `samples` rows at `dt`.
+///
+/// # Errors
+/// The file cannot be read, or is not a feed-forward of these joints and samples.
+pub fn read_feedforward(
+    path: &Path,
+    n: usize,
+    dt: f64,
+    samples: usize,
+) -> Result<DMatrix<f64>, LogError> {
+    let text = read_text(path, samples, n + 1)?;
+    let mut expected = String::from("t");
+    for j in 1..=n {
+        let _ = write!(expected, ",dhat{j}");
+    }
+    let header = text.lines().next().unwrap_or_default();
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    if names.join(",") != expected {
+        return Err(LogError {
+            path: path.to_path_buf(),
+            line: Some(1),
+            what: format!("header {header:?}: expected {expected:?} for the scenario's {n} joints"),
+        });
+    }
+    let rows = rows(path, &text, n + 1, dt, samples, 1)?;
+    Ok(DMatrix::from_fn(n, samples, |j, i| rows[i][1 + j]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derived_velocity_is_exact_on_a_line_and_a_parabola_inside() {
+        let dt = 0.01;
+        let line = DMatrix::from_fn(1, 5, |_, i| 2.0 * i as f64 * dt);
+        assert!(derived_velocity(&line, dt)
+            .iter()
+            .all(|v| (v - 2.0).abs() < 1e-12));
+        // q = t²: central differences are exact for a parabola, q̇ = 2t.
+        let p = DMatrix::from_fn(1, 5, |_, i| (i as f64 * dt).powi(2));
+        let v = derived_velocity(&p, dt);
+        for i in 1..4 {
+            assert!((v[(0, i)] - 2.0 * i as f64 * dt).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,193 @@
+//! One trial at a time, as on a robot: [`play`] runs one trial of law (16) with a given d̂ on a
+//! plant and returns what a robot would log; [`learn`] makes one learning step from such a log,
+//! a pure function of the scenario, the log and the d̂ the trial ran with. Alternating them
+//! gives the in-process run, trial by trial, to the bit: the log holds the same q and q̇ the
+//! controller read, and the step replays them through the same controller.
+
+use nalgebra::DMatrix;
+
+use super::checked_run::RunError;
+use crate::control::{Controller, EstimateShape};
+use crate::experiment::{self, IterationStats, Trace};
+use crate::plant::{ArmInfo, PlantFactory};
+use crate::scenario::{Law, ValidScenario};
+
+/// Why a trial could not be played, or learned from.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrialError {
+    /// The scenario cannot run on the plant.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// The d̂ given does not fit the scenario.
+    #[error("{file}: {source}")]
+    Feedforward {
+        /// Which d̂: the file's name as the caller gave it.
+        file: String,
+        /// How it differs.
+        #[source]
+        source: EstimateShape,
+    },
+    /// The log does not have the scenario's joints and samples.
+    #[error(
+        "the log has {found_joints} joints × {found_samples} samples; the scenario has \
+         {joints} × {samples}"
+    )]
+    LogShape {
+        /// The scenario's n.
+        joints: usize,
+        /// The scenario's N + 1.
+        samples: usize,
+        /// The log's n.
+        found_joints: usize,
+        /// The log's samples.
+        found_samples: usize,
+    },
+    /// The law keeps state from one trial to the next that the files do not hold yet.
+    #[error(
+        "learning.law {law}: it keeps state from trial to trial (its weight's switch), which a \
+         learning step from files does not carry yet; use paper, inverse_model, arimoto or a \
+         baseline"
+    )]
+    StatefulLaw {
+        /// The law.
+        law: &'static str,
+    },
+    /// The scenario adds measurement noise, which a trial's log already has.
+    #[error(
+        "noise: a trial's log holds what the robot measured, noise and all; give a scenario \
+         without noise"
+    )]
+    Noise,
+    /// The law could not make the step.
+    #[error("the learning step failed: {0}")]
+    Learning(#[from] crate::control::LearningError),
+}
+
+/// One trial's record and figures.
+#[derive(Debug, Clone)]
+pub struct Played {
+    /// The trial's figures (k = 1: a trial knows no other).
+    pub stats: IterationStats,
+    /// Its trace: t, q, q̇, τ and the rest, one sample per column.
+    pub trace: Trace,
+}
+
+/// Plays one trial of `scenario` on a plant of `arm`: law (16) with the learned `dhat` (one
+/// column per sample; `None`: d̂ = 0, the first trial), as the in-process run plays iteration k
+/// with the d̂ learned from k − 1. `label` names `dhat` in errors.
+///
+/// # Errors
+/// The scenario does not fit the plant; `dhat` is not n × (N + 1); noise is set; the plant was
+/// lost.
+pub fn play(
+    scenario: &ValidScenario,
+    arm: &dyn PlantFactory,
+    dhat: Option<(&DMatrix<f64>, &str)>,
+) -> Result<Played, TrialError> {
+    if scenario.noise.is_some() {
+        return Err(TrialError::Noise);
+    }
+    let one = scenario
+        .with(|s| s.iterations = 1)
+        .map_err(RunError::from)?;
+    let mut plan = one.plan(arm.info()).map_err(RunError::from)?;
+    if let Some((dhat, label)) = dhat {
+        plan.controller
+            .set_estimate(dhat)
+            .map_err(|source| TrialError::Feedforward {
+                file: label.to_string(),
+                source,
+            })?;
+    }
+    let mut plant = arm.plant(plan.plant).map_err(RunError::from)?;
+    let mut played = None;
+    experiment::run(
+        plant.as_mut(),
+        &mut plan.controller,
+        &plan.setup,
+        &mut |stats, trace| played = Some((stats.clone(), trace.clone())),
+    )
+    .map_err(RunError::from)?;
+    let (stats, trace) = played.ok_or(TrialError::LogShape {
+        joints: arm.info().dof(),
+        samples: scenario.steps() + 1,
+        found_joints: 0,
+        found_samples: 0,
+    })?;
+    Ok(Played { stats, trace })
+}
+
+/// What one learning step gives.
+#[derive(Debug, Clone)]
+pub struct Step {
+    /// d̂ for the next trial, one column per sample, N·m.
+    pub dhat: DMatrix<f64>,
+    /// The logged trial's figures, as the controller sees them (its τ is the controller's, which
+    /// may differ from the log's if the robot changed it).
+    pub trial: IterationStats,
+}
+
+/// One learning step of `scenario`'s law on the arm `arm`: the logged trial's q and q̇ (n rows,
+/// one column per sample) replayed through the controller that ran with `previous` (`None`:
+/// d̂ = 0), then the law's update. A pure function of its inputs.
+///
+/// # Errors
+/// The scenario does not fit the arm; the log or `previous` is not n × (N + 1); a law with state
+/// between trials; noise is set; the law's update failed.
+pub fn learn(
+    scenario: &ValidScenario,
+    arm: &ArmInfo,
+    q: &DMatrix<f64>,
+    qd: &DMatrix<f64>,
+    previous: Option<(&DMatrix<f64>, &str)>,
+) -> Result<Step, TrialError> {
+    if let Law::NormOptimal(_) = scenario.learning.law {
+        return Err(TrialError::StatefulLaw {
+            law: scenario.learning.law.name().as_str(),
+        });
+    }
+    if scenario.noise.is_some() {
+        return Err(TrialError::Noise);
+    }
+    let mut plan = scenario.plan(arm).map_err(RunError::from)?;
+    let (n, samples) = (arm.dof(), scenario.steps() + 1);
+    for m in [q, qd] {
+        if m.shape() != (n, samples) {
+            return Err(TrialError::LogShape {
+                joints: n,
+                samples,
+                found_joints: m.nrows(),
+                found_samples: m.ncols(),
+            });
+        }
+    }
+    let controller = &mut plan.controller;
+    if let Some((dhat, label)) = previous {
+        controller
+            .set_estimate(dhat)
+            .map_err(|source| TrialError::Feedforward {
+                file: label.to_string(),
+                source,
+            })?;
+    }
+    let mut trace = Trace::with_capacity(n, samples);
+    let zeros = vec![0.0; n];
+    for i in 0..samples {
+        let (qi, qdi) = (q.column(i), qd.column(i));
+        let cmd = controller.command(i, qi.as_slice(), qdi.as_slice());
+        trace.push(
+            i as f64 * scenario.dt,
+            qi.as_slice(),
+            qdi.as_slice(),
+            cmd,
+            &zeros,
+        );
+    }
+    let trial = trace.stats(1, false);
+    controller.end_iteration()?;
+    Ok(Step {
+        dhat: controller.estimate().clone(),
+        trial,
+    })
+}

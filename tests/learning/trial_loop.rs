@@ -1,0 +1,220 @@
+//! The loop on a robot, one trial and one learning step at a time through files: alternating
+//! `trial::play` and `trial::learn`, each trial's log and each feed-forward written and read back,
+//! gives the in-process run trial by trial, to the bit. Bad logs are refused naming the file and
+//! the line.
+
+use std::path::Path;
+
+use mj_ilc::report::trial_log::{
+    read_feedforward, read_trial_log, write_feedforward, write_trial_log,
+};
+use mj_ilc::scenario::{Law, Scenario, ValidScenario};
+use mj_ilc::studies::{checked_run, trial};
+
+use super::common::{mj_ilc, stderr};
+
+/// `trials` alternating trials and steps through files in `dir`; each trial's figures.
+fn through_files(
+    s: &ValidScenario,
+    dir: &Path,
+    trials: usize,
+) -> Vec<mj_ilc::experiment::IterationStats> {
+    let arm = s.load_plant().unwrap();
+    let (n, samples) = (arm.info().dof(), s.steps() + 1);
+    let mut previous: Option<std::path::PathBuf> = None;
+    let mut out = Vec::new();
+    for k in 1..=trials {
+        let dhat = previous
+            .as_ref()
+            .map(|p| read_feedforward(p, n, s.dt, samples).unwrap());
+        let played = trial::play(s, arm.as_ref(), dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
+        let log = dir.join(format!("trial_{k}.csv"));
+        write_trial_log(&log, &played.trace).unwrap();
+        let read = read_trial_log(&log, n, s.dt, samples).unwrap();
+        let step = trial::learn(
+            s,
+            arm.info(),
+            &read.q,
+            &read.qd,
+            dhat.as_ref().map(|d| (d, "d̂")),
+        )
+        .unwrap();
+        // The step saw the trial the controller played.
+        assert_eq!(
+            step.trial.rms_error.to_bits(),
+            played.stats.rms_error.to_bits(),
+            "k = {k}"
+        );
+        let next = dir.join(format!("dhat_{}.csv", k + 1));
+        write_feedforward(&next, s.dt, &step.dhat).unwrap();
+        previous = Some(next);
+        out.push(played.stats);
+    }
+    out
+}
+
+fn in_process(s: &ValidScenario, iterations: usize) -> Vec<mj_ilc::experiment::IterationStats> {
+    let s = s.with(|s| s.iterations = iterations).unwrap();
+    let arm = s.load_plant().unwrap();
+    checked_run::run_outcome(&s, arm.as_ref(), &mut |_, _| {})
+        .unwrap()
+        .iterations
+}
+
+/// The trial's figures and the run's, k for k, with k itself set aside (every trial is a k = 1).
+fn same(trials: &[mj_ilc::experiment::IterationStats], run: &[mj_ilc::experiment::IterationStats]) {
+    assert_eq!(trials.len(), run.len());
+    for (a, b) in trials.iter().zip(run) {
+        let mut a = a.clone();
+        a.k = b.k;
+        assert_eq!(&a, b, "trial {} differs from iteration {}", b.k, b.k);
+    }
+}
+
+#[test]
+fn twenty_trials_through_files_are_the_in_process_run_for_law_17_with_lead_and_q_filter() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = Scenario::default();
+    s.learning.lead_samples = 1;
+    s.learning.qfilter_hz = Some(20.0);
+    let s = s.validate().unwrap();
+    let trials = through_files(&s, dir.path(), 20);
+    same(&trials, &in_process(&s, 20));
+    // And it learns: k = 20 well below k = 1.
+    assert!(trials[19].rms_error < 0.2 * trials[0].rms_error);
+}
+
+#[test]
+fn twenty_trials_through_files_are_the_in_process_run_for_the_inverse_model_law() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = Scenario::default();
+    s.learning.law = Law::InverseModel { gamma: 1.0 };
+    let s = s.validate().unwrap();
+    same(&through_files(&s, dir.path(), 20), &in_process(&s, 20));
+}
+
+/// `learn` on the paper's scenario (short) with the log `text`: exit 2 naming `words`.
+fn refused(text: &str, words: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("log.csv"), text).unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &[
+            "learn",
+            "--duration",
+            "0.003",
+            "--log",
+            "log.csv",
+            "--out",
+            "d.csv",
+        ],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for w in words {
+        assert!(err.contains(w), "{w:?} not in {err}");
+    }
+    assert!(!dir.path().join("d.csv").exists() && !dir.path().join("d.json").exists());
+}
+
+#[test]
+fn bad_logs_are_refused_naming_the_file_and_the_line() {
+    let h = "t,q1,q2,dq1,dq2,tau1,tau2\n";
+    let row = |t: &str| format!("{t},0,0,0,0,1,1\n");
+    let good: String = ["0", "0.001", "0.002", "0.003"]
+        .iter()
+        .map(|t| row(t))
+        .collect();
+    // The good log is accepted (so each refusal below is the fault it names).
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("log.csv"), format!("{h}{good}")).unwrap();
+    let o = mj_ilc(
+        dir.path(),
+        &[
+            "learn",
+            "--duration",
+            "0.003",
+            "--log",
+            "log.csv",
+            "--out",
+            "d.csv",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    refused(
+        &format!("t,q1,dq1,tau1\n{}", "0,0,0,1\n".repeat(4)),
+        &["log.csv:1:", "for the scenario's 2 joints"],
+    );
+    refused(
+        &format!("{h}{}", &good[..good.len() - row("0.003").len()]),
+        &["log.csv:4:", "3 samples end here; the scenario has 4"],
+    );
+    refused(
+        &format!("{h}{}{}", row("0"), row("0.0015")),
+        &["log.csv:3:", "t = 0.0015 s; sample 1 is at 0.001 s"],
+    );
+    refused(
+        &format!("{h}{}0.001,NaN,0,0,0,1,1\n", row("0")),
+        &["log.csv:3:", "field 2 is not a finite number"],
+    );
+    refused(
+        &format!("time,a,b\n{good}"),
+        &["log.csv:1:", "expected \"t,q1,q2,dq1,dq2,tau1,tau2\""],
+    );
+    refused(
+        &format!("# another tool's log\n{h}{good}"),
+        &["log.csv:1:", "# mj_ilc trial log, format 1"],
+    );
+    refused(
+        &format!("{h}{}0.001,0,0\n", row("0")),
+        &["log.csv:3:", "3 fields; the header has 7"],
+    );
+}
+
+#[test]
+fn the_command_line_loop_of_trial_and_learn_is_the_main_job() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let short = ["--duration", "1", "--lead-samples", "1"];
+    let run = |args: &[&str]| {
+        let mut all = args.to_vec();
+        all.extend_from_slice(&short);
+        let o = mj_ilc(d, &all);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        super::common::stdout(&o)
+    };
+    let mut rms = Vec::new();
+    for k in 1..=3 {
+        let (log, dhat, next) = (
+            format!("t{k}.csv"),
+            format!("d{k}.csv"),
+            format!("d{}.csv", k + 1),
+        );
+        let mut trial = vec!["trial", "--log-out", &log];
+        if k > 1 {
+            trial.extend_from_slice(&["--dhat", &dhat]);
+        }
+        let said = run(&trial);
+        rms.push(
+            said.split_whitespace()
+                .nth(3)
+                .unwrap()
+                .trim_end_matches(';')
+                .to_string(),
+        );
+        let mut learn = vec!["learn", "--log", &log, "--out", &next];
+        if k > 1 {
+            learn.extend_from_slice(&["--previous", &dhat]);
+        }
+        run(&learn);
+    }
+    let account: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("d4.json")).unwrap()).unwrap();
+    assert_eq!(account["law"], "paper");
+    run(&["--iterations", "3", "--no-plots", "--out", "main"]);
+    let summary = super::common::summary(&d.join("main"));
+    for (k, said) in rms.iter().enumerate() {
+        let e = summary["iterations"][k]["rms_error"].as_f64().unwrap();
+        assert_eq!(said, &format!("{e:.5e}"), "trial {}", k + 1);
+    }
+}
