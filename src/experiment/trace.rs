@@ -21,6 +21,11 @@ pub struct JointSeries {
 }
 
 impl JointSeries {
+    /// The series as a matrix: one row per joint, one column per sample.
+    pub fn to_matrix(&self) -> nalgebra::DMatrix<f64> {
+        nalgebra::DMatrix::from_column_slice(self.n, self.len(), &self.data)
+    }
+
     /// An empty series of `n` joints with room for `samples` samples.
     pub fn with_capacity(n: usize, samples: usize) -> Self {
         JointSeries {

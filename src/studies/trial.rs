@@ -5,8 +5,10 @@
 //! controller read, and the step replays them through the same controller.
 
 use nalgebra::DMatrix;
+use serde::Serialize;
 
 use super::checked_run::RunError;
+use crate::analysis::lifted::{predict_next_trial, NextTrial};
 use crate::control::{Controller, EstimateShape};
 use crate::experiment::{self, IterationStats, Trace};
 use crate::plant::{ArmInfo, PlantFactory};
@@ -126,6 +128,77 @@ pub struct Step {
     /// The logged trial's figures, as the controller sees them (its τ is the controller's, which
     /// may differ from the log's if the robot changed it).
     pub trial: IterationStats,
+    /// The next trial predicted along this one ([`predict_next_trial`]), or why it could not be.
+    pub predicted: Result<NextTrial, String>,
+    /// The controller's torque limits [lower, upper] per joint, N·m; `None`: unlimited.
+    pub limits: Option<Vec<[f64; 2]>>,
+    /// The safety gate's verdict on the step.
+    pub gate: Gate,
+}
+
+/// The predicted RMS error may be at most this many times the trial's measured one: a step
+/// predicted to make the tracking worse than that is refused.
+pub const GATE_GROWTH: f64 = 2.0;
+
+/// The safety gate's verdict: what it refuses in a step, one line each (empty: it passes).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Gate {
+    /// Why the step is refused: a joint whose predicted peak torque exceeds its limit (naming
+    /// the limit and the excess), a predicted RMS error above [`GATE_GROWTH`] × the measured one,
+    /// or a next trial that could not be predicted.
+    pub refusals: Vec<String>,
+}
+
+impl Gate {
+    /// Whether the step may be flown.
+    pub fn passes(&self) -> bool {
+        self.refusals.is_empty()
+    }
+
+    /// The verdict on `predicted` against the `limits` and the trial's `measured` RMS error.
+    pub fn of(
+        predicted: &Result<NextTrial, String>,
+        limits: Option<&[[f64; 2]]>,
+        measured: f64,
+    ) -> Gate {
+        let number = crate::format::number;
+        let p = match predicted {
+            Ok(p) => p,
+            Err(why) => {
+                return Gate {
+                    refusals: vec![format!("the next trial could not be predicted: {why}")],
+                }
+            }
+        };
+        let mut refusals = Vec::new();
+        for (j, [lo, hi]) in limits.unwrap_or_default().iter().enumerate() {
+            let [min, max] = p.torque_range[j];
+            let (peak, limit, excess) = if max - hi >= lo - min {
+                (max, *hi, max - hi)
+            } else {
+                (min, *lo, lo - min)
+            };
+            if excess > 0.0 {
+                refusals.push(format!(
+                    "joint {}: predicted peak torque {} N·m is beyond its limit {} N·m by {} N·m",
+                    j + 1,
+                    crate::format::fixed(peak, 4),
+                    number(limit),
+                    crate::format::fixed(excess, 4)
+                ));
+            }
+        }
+        if p.rms_error > GATE_GROWTH * measured {
+            refusals.push(format!(
+                "predicted RMS error {:.5e} rad is {:.3}× the trial's {:.5e} rad (at most {}×)",
+                p.rms_error,
+                p.rms_error / measured,
+                measured,
+                number(GATE_GROWTH)
+            ));
+        }
+        Gate { refusals }
+    }
 }
 
 /// One learning step of `scenario`'s law on the arm `arm`: the logged trial's q and q̇ (n rows,
@@ -185,9 +258,18 @@ pub fn learn(
         );
     }
     let trial = trace.stats(1, false);
+    let ran_with = controller.estimate().clone();
     controller.end_iteration()?;
+    let dhat = controller.estimate().clone();
+    let predicted =
+        predict_next_trial(scenario, arm, q, qd, &ran_with, &dhat).map_err(|e| e.to_string());
+    let limits = controller.torque_limits().map(|l| l.ranges());
+    let gate = Gate::of(&predicted, limits.as_deref(), trial.rms_error);
     Ok(Step {
-        dhat: controller.estimate().clone(),
+        dhat,
         trial,
+        predicted,
+        limits,
+        gate,
     })
 }

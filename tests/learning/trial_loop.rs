@@ -218,3 +218,112 @@ fn the_command_line_loop_of_trial_and_learn_is_the_main_job() {
         assert_eq!(said, &format!("{e:.5e}"), "trial {}", k + 1);
     }
 }
+
+#[test]
+fn the_predicted_next_trial_is_the_trial_flown_to_within_one_percent() {
+    // The paper's scenario: each step's prediction (first order along the trial, in the nominal
+    // model) against the trial then flown on MuJoCo. Seen: 0.05 % on the RMS error and 0.03 % on
+    // the peak torque; 1 % leaves room for a model that is not the plant's, and a wrong sign or
+    // a P of the wrong samples misses by the whole step (15 % of the error here).
+    let s = ValidScenario::default();
+    let arm = s.load_plant().unwrap();
+    let mut dhat: Option<nalgebra::DMatrix<f64>> = None;
+    let mut predicted: Option<mj_ilc::analysis::lifted::NextTrial> = None;
+    for k in 1..=4 {
+        let played = trial::play(&s, arm.as_ref(), dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
+        if let Some(p) = &predicted {
+            let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+            assert!(
+                rel(p.rms_error, played.stats.rms_error) < 0.01,
+                "k = {k}: {p:?} vs {:?}",
+                played.stats
+            );
+            for j in 0..2 {
+                assert!(
+                    rel(p.max_abs_torque[j], played.stats.max_abs_torque[j]) < 0.01,
+                    "k = {k} joint {}",
+                    j + 1
+                );
+            }
+        }
+        let (q, qd) = (played.trace.q.to_matrix(), played.trace.qd.to_matrix());
+        let step = trial::learn(&s, arm.info(), &q, &qd, dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
+        assert!(
+            step.gate.passes(),
+            "the paper's steps pass the gate: {:?}",
+            step.gate
+        );
+        predicted = Some(step.predicted.unwrap());
+        dhat = Some(step.dhat);
+    }
+}
+
+#[test]
+fn the_gate_refuses_a_step_beyond_the_limits_with_exit_4_and_force_writes_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // η × 100 against limits of ±200 N·m (the paper's run peaks at 142 N·m).
+    let flags = ["--eta", "300", "--tau-max", "200"];
+    let with = |args: &[&str]| {
+        let mut all = args.to_vec();
+        all.extend_from_slice(&flags);
+        mj_ilc(d, &all)
+    };
+    assert!(with(&["trial", "--log-out", "t1.csv"]).status.success());
+    let o = with(&["learn", "--log", "t1.csv", "--out", "d2.csv"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(4), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("joint 2: predicted peak torque")
+            && err.contains("beyond its limit -200 N·m by"),
+        "{err}"
+    );
+    assert!(
+        !d.join("d2.csv").exists() && !d.join("d2.json").exists(),
+        "nothing is written"
+    );
+    let o = with(&["learn", "--log", "t1.csv", "--out", "d2.csv", "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("written with --force"),
+        "{}",
+        stderr(&o)
+    );
+    let account: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("d2.json")).unwrap()).unwrap();
+    assert_eq!(account["gate"]["passed"], false);
+    assert_eq!(account["gate"]["forced"], true);
+    assert!(account["predicted"]["max_abs_torque"][1].as_f64().unwrap() > 200.0);
+}
+
+#[test]
+fn a_law_that_keeps_state_between_trials_is_refused_for_now() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    assert!(
+        mj_ilc(d, &["trial", "--duration", "0.5", "--log-out", "t.csv"])
+            .status
+            .success()
+    );
+    let o = mj_ilc(
+        d,
+        &[
+            "learn",
+            "--duration",
+            "0.5",
+            "--law",
+            "norm_optimal",
+            "--log",
+            "t.csv",
+            "--out",
+            "d.csv",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("learning.law norm_optimal: it keeps state"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -7,7 +7,8 @@
 //! - [`linearise`]: the nominal loop of a scenario and its linearisation along the reference;
 //! - [`maps`]: law (17)'s iteration map T, and the one-step rate of any law that inverts the model;
 //! - [`spectral`] and [`norm`]: ρ(T) by Arnoldi with an error bound, ‖T‖ by Lanczos;
-//! - [`mod@predict`] and [`newton`]: the run of law (17), and of the norm-optimal law, predicted.
+//! - [`mod@predict`] and [`newton`]: the run of law (17), and of the norm-optimal law, predicted;
+//! - [`next_trial`]: the next trial of any learning step, predicted along the last trial.
 //!
 //! The state is x_i = (q(t_i), q̇(t_i)), 2n values; sample i's input u_i = d̂(t_i) is held with
 //! the rest of law (16)'s torque over [t_i, t_{i+1}). Outputs are signals of the errors (e, or
@@ -18,6 +19,7 @@
 pub mod linearise;
 pub mod maps;
 pub mod newton;
+pub mod next_trial;
 pub mod norm;
 pub mod predict;
 pub mod spectral;
@@ -25,6 +27,7 @@ pub mod spectral;
 pub use linearise::{along_reference, simulate_outputs, LoopFactory};
 pub use maps::{inverse_step_rates, IterationMap};
 pub use newton::{predict_norm_optimal, FirstIteration, NewtonPrediction};
+pub use next_trial::{predict_next_trial, NextTrial};
 pub use norm::induced_norm;
 pub use predict::{
     loop_factory, nominal_loop, predict, AtEta, LeadPrediction, Options, Point, PredictError,

@@ -41,6 +41,10 @@ pub struct LearnArgs {
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
 
+    /// Write the step even if the safety gate refuses it (said on stderr and in the account)
+    #[arg(long)]
+    force: bool,
+
     #[command(flatten)]
     scenario: ScenarioArgs,
 }
@@ -107,7 +111,21 @@ struct Account<'a> {
     trial_rms_error: f64,
     /// Whether q̇ was derived from q (the log had no dq columns).
     dq_derived: bool,
+    /// The next trial predicted along this one; `null` if it could not be.
+    predicted: Option<&'a mj_ilc::analysis::lifted::NextTrial>,
+    /// The controller's torque limits [lower, upper] per joint, N·m; `null`: unlimited.
+    limits: Option<&'a [[f64; 2]]>,
+    gate: GateAccount<'a>,
     scenario: &'a mj_ilc::scenario::Scenario,
+}
+
+/// The gate's verdict as the account writes it.
+#[derive(Serialize)]
+struct GateAccount<'a> {
+    passed: bool,
+    refusals: &'a [String],
+    /// Written although the gate refused it (`--force`).
+    forced: bool,
 }
 
 /// `mj_ilc learn`: one learning step from a trial's log.
@@ -133,6 +151,22 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
         previous.as_ref().map(|d| (d, label.as_str())),
     )
     .map_err(failure)?;
+    let passed = step.gate.passes();
+    if !passed && !args.force {
+        return Err(Failure {
+            code: 4,
+            message: format!(
+                "the safety gate refuses this step ({}); nothing is written (--force writes it)",
+                step.gate.refusals.join("; ")
+            ),
+        });
+    }
+    if !passed {
+        errln!(
+            "warning: written with --force although the safety gate refuses it: {}",
+            step.gate.refusals.join("; ")
+        );
+    }
     let account = Account {
         format: 1,
         law: scenario.learning.law.name().as_str(),
@@ -143,13 +177,24 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
         dt,
         trial_rms_error: step.trial.rms_error,
         dq_derived: log.qd_derived,
+        predicted: step.predicted.as_ref().ok(),
+        limits: step.limits.as_deref(),
+        gate: GateAccount {
+            passed,
+            refusals: &step.gate.refusals,
+            forced: !passed,
+        },
         scenario: &scenario,
     };
     let json = args.out.with_extension("json");
     trial_log::write_feedforward(&args.out, dt, &step.dhat).map_err(Failure::output)?;
     mj_ilc::report::write_json(&json, &account).map_err(Failure::output)?;
+    let predicted = match &step.predicted {
+        Ok(p) => format!("{:.5e} rad predicted next", p.rms_error),
+        Err(why) => format!("the next trial not predicted: {why}"),
+    };
     outln!(
-        "learn: the trial's RMS error {:.5e} rad; wrote {} and {}",
+        "learn: the trial's RMS error {:.5e} rad, {predicted}; wrote {} and {}",
         step.trial.rms_error,
         args.out.display(),
         json.display()
