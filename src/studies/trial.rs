@@ -129,11 +129,34 @@ pub struct Step {
     /// may differ from the log's if the robot changed it).
     pub trial: IterationStats,
     /// The next trial predicted along this one ([`predict_next_trial`]), or why it could not be.
-    pub predicted: Result<NextTrial, String>,
+    pub predicted: Predicted,
     /// The controller's torque limits [lower, upper] per joint, N·m; `None`: unlimited.
     pub limits: Option<Vec<[f64; 2]>>,
     /// The safety gate's verdict on the step.
     pub gate: Gate,
+}
+
+/// The next trial as predicted, or why it could not be.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Predicted {
+    /// The prediction.
+    Trial(NextTrial),
+    /// The loop could not be linearised along the trial (the error's words).
+    Unpredictable {
+        /// Why.
+        reason: String,
+    },
+}
+
+impl Predicted {
+    /// The prediction, if there is one.
+    pub fn trial(&self) -> Option<&NextTrial> {
+        match self {
+            Predicted::Trial(t) => Some(t),
+            Predicted::Unpredictable { .. } => None,
+        }
+    }
 }
 
 /// The predicted RMS error may be at most this many times the trial's measured one: a step
@@ -156,15 +179,11 @@ impl Gate {
     }
 
     /// The verdict on `predicted` against the `limits` and the trial's `measured` RMS error.
-    pub fn of(
-        predicted: &Result<NextTrial, String>,
-        limits: Option<&[[f64; 2]]>,
-        measured: f64,
-    ) -> Gate {
+    pub fn of(predicted: &Predicted, limits: Option<&[[f64; 2]]>, measured: f64) -> Gate {
         let number = crate::format::number;
         let p = match predicted {
-            Ok(p) => p,
-            Err(why) => {
+            Predicted::Trial(p) => p,
+            Predicted::Unpredictable { reason: why } => {
                 return Gate {
                     refusals: vec![format!("the next trial could not be predicted: {why}")],
                 }
@@ -261,8 +280,12 @@ pub fn learn(
     let ran_with = controller.estimate().clone();
     controller.end_iteration()?;
     let dhat = controller.estimate().clone();
-    let predicted =
-        predict_next_trial(scenario, arm, q, qd, &ran_with, &dhat).map_err(|e| e.to_string());
+    let predicted = match predict_next_trial(scenario, arm, q, qd, &ran_with, &dhat) {
+        Ok(p) => Predicted::Trial(p),
+        Err(e) => Predicted::Unpredictable {
+            reason: e.to_string(),
+        },
+    };
     let limits = controller.torque_limits().map(|l| l.ranges());
     let gate = Gate::of(&predicted, limits.as_deref(), trial.rms_error);
     Ok(Step {

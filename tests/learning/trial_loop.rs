@@ -253,7 +253,8 @@ fn the_predicted_next_trial_is_the_trial_flown_to_within_one_percent() {
             "the paper's steps pass the gate: {:?}",
             step.gate
         );
-        predicted = Some(step.predicted.unwrap());
+        predicted = step.predicted.trial().cloned();
+        assert!(predicted.is_some(), "{:?}", step.predicted);
         dhat = Some(step.dhat);
     }
 }

@@ -1,7 +1,7 @@
 //! `mj_ilc`: runs the paper's DOB-ILC (or any arm's) on MuJoCo and reports per iteration.
 //!
 //! Exit codes: 0 completed; 2 bad input (flags, scenario file, model, output folder); 3 a run
-//! the command reports diverged or is diverging; 4 MuJoCo stopped the process; 5 `sweep merge`
+//! the command reports diverged or is diverging; 4 MuJoCo stopped the process, or `learn`'s safety gate refused a step; 5 `sweep merge`
 //! found cases missing (the table is written without them); 1 any other failure (e.g. a write error, stdout that cannot be written). This binary only parses
 //! arguments, calls the library and maps exit codes.
 

@@ -177,7 +177,7 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
         dt,
         trial_rms_error: step.trial.rms_error,
         dq_derived: log.qd_derived,
-        predicted: step.predicted.as_ref().ok(),
+        predicted: step.predicted.trial(),
         limits: step.limits.as_deref(),
         gate: GateAccount {
             passed,
@@ -190,8 +190,10 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
     trial_log::write_feedforward(&args.out, dt, &step.dhat).map_err(Failure::output)?;
     mj_ilc::report::write_json(&json, &account).map_err(Failure::output)?;
     let predicted = match &step.predicted {
-        Ok(p) => format!("{:.5e} rad predicted next", p.rms_error),
-        Err(why) => format!("the next trial not predicted: {why}"),
+        trial::Predicted::Trial(p) => format!("{:.5e} rad predicted next", p.rms_error),
+        trial::Predicted::Unpredictable { reason } => {
+            format!("the next trial not predicted: {reason}")
+        }
     };
     outln!(
         "learn: the trial's RMS error {:.5e} rad, {predicted}; wrote {} and {}",
