@@ -89,6 +89,12 @@ impl ClosedLoopStep {
     /// Law (16)'s torque at sample i in state x = (q, q̇) with feed-forward `u`, before any
     /// saturation, into `out` (n values, N·m): what [`StepMap::step`] holds over the step.
     pub fn torque_at(&mut self, i: usize, x: &[f64], u: &[f64], out: &mut [f64]) {
+        self.torque(i, x, u);
+        out.copy_from_slice(self.tau.as_slice());
+    }
+
+    /// Law (16)'s torque at sample i in state x with feed-forward `u`, into `self.tau`.
+    fn torque(&mut self, i: usize, x: &[f64], u: &[f64]) {
         let n = self.q.len();
         self.trajectory
             .at_into(i as f64 * self.dt, &mut self.reference);
@@ -108,7 +114,6 @@ impl ClosedLoopStep {
         };
         self.feedback
             .torque(&input, self.model.as_mut(), &self.u, &mut self.tau);
-        out.copy_from_slice(self.tau.as_slice());
     }
 }
 
@@ -119,24 +124,7 @@ impl StepMap for ClosedLoopStep {
 
     fn step(&mut self, i: usize, x: &[f64], u: &[f64], out: &mut [f64]) -> bool {
         let n = self.q.len();
-        self.trajectory
-            .at_into(i as f64 * self.dt, &mut self.reference);
-        self.q.copy_from_slice(&x[..n]);
-        self.qd.copy_from_slice(&x[n..]);
-        self.u.copy_from_slice(u);
-        for j in 0..n {
-            self.e[j] = self.reference.q[j] - self.q[j];
-            self.ed[j] = self.reference.qd[j] - self.qd[j];
-        }
-        let input = FeedbackInput {
-            qdd_desired: &self.reference.qdd,
-            q: &self.q,
-            qd: &self.qd,
-            e: &self.e,
-            ed: &self.ed,
-        };
-        self.feedback
-            .torque(&input, self.model.as_mut(), &self.u, &mut self.tau);
+        self.torque(i, x, u);
         self.plant_q.copy_from_slice(&x[..n]);
         self.plant_qd.copy_from_slice(&x[n..]);
         if !self.rk4.step(

@@ -93,22 +93,25 @@ fn twenty_trials_through_files_are_the_in_process_run_for_the_inverse_model_law(
     same(&through_files(&s, dir.path(), 20), &in_process(&s, 20));
 }
 
-/// `learn` on the paper's scenario (short) with the log `text`: exit 2 naming `words`.
+/// `learn` on the paper's scenario, 3 ms long, with the log `text` in `dir`.
+fn learn_from(dir: &Path, text: &str) -> std::process::Output {
+    std::fs::write(dir.join("log.csv"), text).unwrap();
+    let args = [
+        "learn",
+        "--duration",
+        "0.003",
+        "--log",
+        "log.csv",
+        "--out",
+        "d.csv",
+    ];
+    mj_ilc(dir, &args)
+}
+
+/// `learn` with the log `text`: exit 2 naming `words`, nothing written.
 fn refused(text: &str, words: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("log.csv"), text).unwrap();
-    let o = mj_ilc(
-        dir.path(),
-        &[
-            "learn",
-            "--duration",
-            "0.003",
-            "--log",
-            "log.csv",
-            "--out",
-            "d.csv",
-        ],
-    );
+    let o = learn_from(dir.path(), text);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     for w in words {
@@ -127,19 +130,7 @@ fn bad_logs_are_refused_naming_the_file_and_the_line() {
         .collect();
     // The good log is accepted (so each refusal below is the fault it names).
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("log.csv"), format!("{h}{good}")).unwrap();
-    let o = mj_ilc(
-        dir.path(),
-        &[
-            "learn",
-            "--duration",
-            "0.003",
-            "--log",
-            "log.csv",
-            "--out",
-            "d.csv",
-        ],
-    );
+    let o = learn_from(dir.path(), &format!("{h}{good}"));
     assert!(o.status.success(), "{}", stderr(&o));
     refused(
         &format!("t,q1,dq1,tau1\n{}", "0,0,0,1\n".repeat(4)),
