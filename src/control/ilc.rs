@@ -173,6 +173,16 @@ impl DobIlc {
         }
     }
 
+    /// The learner: d̂, and what its law carries between updates.
+    pub fn learner(&self) -> &Learner {
+        &self.learner
+    }
+
+    /// The learner, to restore what its law carried after an earlier trial.
+    pub fn learner_mut(&mut self) -> &mut Learner {
+        &mut self.learner
+    }
+
     /// The nominal model.
     pub fn model_mut(&mut self) -> &mut dyn NominalModel {
         self.model.as_mut()

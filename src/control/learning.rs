@@ -107,7 +107,31 @@ pub trait LearningLaw: Send + std::fmt::Debug {
     fn learns(&self) -> bool {
         true
     }
+
+    /// What the law carries from one update to the next besides d̂ (which the learner holds),
+    /// as plain data; `None`, the default, for a law whose update depends on nothing but the
+    /// record and d̂. A learning step made from files keeps it beside its output, and the next
+    /// step [restores](LearningLaw::restore) it, so that a run through files equals one in
+    /// memory.
+    fn carried(&self) -> Option<serde_json::Value> {
+        None
+    }
+
+    /// Takes up what a copy of this law [carried](LearningLaw::carried) after its last update.
+    ///
+    /// # Errors
+    /// `carried` is not what this law carries (another law's, or another arm's or horizon's);
+    /// the law is unchanged. The default, for a law that carries nothing, refuses everything.
+    fn restore(&mut self, carried: &serde_json::Value) -> Result<(), LearningError> {
+        let _ = carried;
+        Err(LearningError::new(NothingCarried))
+    }
 }
+
+/// A law that carries nothing between updates was given something to restore.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("this learning law carries nothing from one update to the next")]
+pub struct NothingCarried;
 
 /// The sampled-data options applied around any law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,6 +215,19 @@ impl Learner {
         }
         self.dhat.copy_from(dhat);
         true
+    }
+
+    /// What the law carries to its next update besides d̂ ([`LearningLaw::carried`]).
+    pub fn carried(&self) -> Option<serde_json::Value> {
+        self.law.carried()
+    }
+
+    /// Takes up what the law carried after an earlier update ([`LearningLaw::restore`]).
+    ///
+    /// # Errors
+    /// It is not what this law carries; nothing is changed.
+    pub fn restore(&mut self, carried: &serde_json::Value) -> Result<(), LearningError> {
+        self.law.restore(carried)
     }
 
     /// The record being filled.

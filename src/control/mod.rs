@@ -18,10 +18,11 @@ pub use feedback::{FeedbackForm, FeedbackGains, FeedbackInput, FeedbackLaw};
 pub use ilc::{ControllerError, DobIlc, DobIlcParts, EstimateShape, Feedforward};
 pub use laws::{
     high_frequency_mismatch, minimise, switch_to_robust, Cost, InverseModelLaw, NoLearning,
-    NormOptimalError, NormOptimalLaw, NormOptimalWeights, PaperLaw, SolveReport,
+    NormOptimalCarry, NormOptimalError, NormOptimalLaw, NormOptimalWeights, PaperLaw, SolveReport,
 };
 pub use learning::{
-    Learned, Learner, LearningError, LearningLaw, LearningOptions, Record, UpdateInput,
+    Learned, Learner, LearningError, LearningLaw, LearningOptions, NothingCarried, Record,
+    UpdateInput,
 };
 pub use limits::{AntiWindup, LimitsError, Saturation, TorqueLimits};
 pub use qfilter::ZeroPhaseLowPass;

@@ -284,6 +284,57 @@ pub fn read_feedforward(
     Ok(DMatrix::from_fn(n, samples, |j, i| rows[i][1 + j]))
 }
 
+/// What `learn` wrote beside a feed-forward, as the next step reads it: the law that made the
+/// feed-forward and what that law carried to its next step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepAccount {
+    /// `learning.law` of the step.
+    pub law: String,
+    /// What the law carried (`carried`); `None` for a law that carries nothing.
+    pub carried: Option<serde_json::Value>,
+}
+
+/// Reads the account `learn` wrote at `path` for a feed-forward of `n` joints and `samples`
+/// samples; `None` if there is no such file.
+///
+/// # Errors
+/// The file cannot be read, or is not an account of format 1.
+pub fn read_account(
+    path: &Path,
+    n: usize,
+    samples: usize,
+) -> Result<Option<StepAccount>, LogError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let bad = |what: String| LogError {
+        path: path.to_path_buf(),
+        line: None,
+        what,
+    };
+    // What a law carries is a few n × (N + 1) arrays; the rest is the scenario.
+    let max = (samples as u64 + 1) * (n as u64) * 4 * 40 + (16 << 20);
+    let text = crate::files::read_text_bounded(path, max, "a JSON file")
+        .map_err(|e| bad(e.to_string()))?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| LogError {
+        path: path.to_path_buf(),
+        line: Some(e.line()),
+        what: format!("not JSON: {e}"),
+    })?;
+    if value.get("format").and_then(serde_json::Value::as_u64) != Some(1) {
+        return Err(bad(
+            "not an account of format 1 (`mj_ilc learn` writes one beside its feed-forward)".into(),
+        ));
+    }
+    let law = value
+        .get("law")
+        .and_then(serde_json::Value::as_str)
+        .ok_or_else(|| bad("no \"law\": expected the law's name".into()))?
+        .to_string();
+    let carried = value.get("carried").filter(|c| !c.is_null()).cloned();
+    Ok(Some(StepAccount { law, carried }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

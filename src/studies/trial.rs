@@ -1,6 +1,7 @@
 //! One trial at a time, as on a robot: [`play`] runs one trial of law (16) with a given d̂ on a
 //! plant and returns what a robot would log; [`learn`] makes one learning step from such a log,
-//! a pure function of the scenario, the log and the d̂ the trial ran with. Alternating them
+//! a pure function of the scenario, the log, the d̂ the trial ran with and what the law carried
+//! from the step that made it ([`Previous`]). Alternating them
 //! gives the in-process run, trial by trial, to the bit: the log holds the same q and q̇ the
 //! controller read, and the step replays them through the same controller.
 
@@ -9,10 +10,10 @@ use serde::Serialize;
 
 use super::checked_run::RunError;
 use crate::analysis::lifted::{predict_next_trial, NextTrial};
-use crate::control::{Controller, EstimateShape};
+use crate::control::{Controller, DobIlc, EstimateShape};
 use crate::experiment::{self, IterationStats, Trace};
 use crate::plant::{ArmInfo, PlantFactory};
-use crate::scenario::{Law, ValidScenario};
+use crate::scenario::ValidScenario;
 
 /// Why a trial could not be played, or learned from.
 #[derive(Debug, thiserror::Error)]
@@ -45,15 +46,25 @@ pub enum TrialError {
         /// The log's samples.
         found_samples: usize,
     },
-    /// The law keeps state from one trial to the next that the files do not hold yet.
+    /// The law carries state from one trial to the next, and the previous step's was not given.
     #[error(
-        "learning.law {law}: it keeps state from trial to trial (its weight's switch), which a \
-         learning step from files does not carry yet; use paper, inverse_model, arimoto or a \
-         baseline"
+        "learning.law {law} carries its state from one learning step to the next in the account \
+         the step wrote beside its feed-forward; give the account of the step that wrote {file}"
     )]
-    StatefulLaw {
+    CarryMissing {
         /// The law.
         law: &'static str,
+        /// The previous feed-forward, as the caller named it.
+        file: String,
+    },
+    /// What the previous step's law carried cannot be taken up by this one.
+    #[error("the account beside {file}: {source}")]
+    Carry {
+        /// The previous feed-forward, as the caller named it.
+        file: String,
+        /// Why.
+        #[source]
+        source: crate::control::LearningError,
     },
     /// The scenario adds measurement noise, which a trial's log already has.
     #[error(
@@ -120,6 +131,19 @@ pub fn play(
     Ok(Played { stats, trace })
 }
 
+/// The trial a learning step learns from was played with this: the feed-forward, and what the
+/// law carried after the step that made it.
+#[derive(Debug, Clone, Copy)]
+pub struct Previous<'a> {
+    /// d̂ the trial ran with, one column per sample, N·m.
+    pub dhat: &'a DMatrix<f64>,
+    /// Its name in errors (the file's, as the caller gave it).
+    pub label: &'a str,
+    /// What the law carried after the step that made `dhat` ([`Step::carried`]); required
+    /// for a law that carries anything.
+    pub carried: Option<&'a serde_json::Value>,
+}
+
 /// What one learning step gives.
 #[derive(Debug, Clone)]
 pub struct Step {
@@ -134,6 +158,12 @@ pub struct Step {
     pub limits: Option<Vec<[f64; 2]>>,
     /// The safety gate's verdict on the step.
     pub gate: Gate,
+    /// What the law carries to the next step besides d̂ (its [`Previous::carried`] then);
+    /// `None` for a law that carries nothing.
+    pub carried: Option<serde_json::Value>,
+    /// A change the law made to itself with this step, in one line (the norm-optimal law
+    /// switching to its robust weight).
+    pub notice: Option<String>,
 }
 
 /// The next trial as predicted, or why it could not be.
@@ -222,23 +252,19 @@ impl Gate {
 
 /// One learning step of `scenario`'s law on the arm `arm`: the logged trial's q and q̇ (n rows,
 /// one column per sample) replayed through the controller that ran with `previous` (`None`:
-/// d̂ = 0), then the law's update. A pure function of its inputs.
+/// d̂ = 0 and the law as new, the first trial), then the law's update. A pure function of its
+/// inputs.
 ///
 /// # Errors
-/// The scenario does not fit the arm; the log or `previous` is not n × (N + 1); a law with state
-/// between trials; noise is set; the law's update failed.
+/// The scenario does not fit the arm; the log or `previous` is not n × (N + 1); a law that
+/// carries state without what it carried; noise is set; the law's update failed.
 pub fn learn(
     scenario: &ValidScenario,
     arm: &ArmInfo,
     q: &DMatrix<f64>,
     qd: &DMatrix<f64>,
-    previous: Option<(&DMatrix<f64>, &str)>,
+    previous: Option<Previous<'_>>,
 ) -> Result<Step, TrialError> {
-    if let Law::NormOptimal(_) = scenario.learning.law {
-        return Err(TrialError::StatefulLaw {
-            law: scenario.learning.law.name().as_str(),
-        });
-    }
     if scenario.noise.is_some() {
         return Err(TrialError::Noise);
     }
@@ -255,13 +281,8 @@ pub fn learn(
         }
     }
     let controller = &mut plan.controller;
-    if let Some((dhat, label)) = previous {
-        controller
-            .set_estimate(dhat)
-            .map_err(|source| TrialError::Feedforward {
-                file: label.to_string(),
-                source,
-            })?;
+    if let Some(previous) = previous {
+        resume(controller, scenario, previous)?;
     }
     let mut trace = Trace::with_capacity(n, samples);
     let zeros = vec![0.0; n];
@@ -278,7 +299,7 @@ pub fn learn(
     }
     let trial = trace.stats(1, false);
     let ran_with = controller.estimate().clone();
-    controller.end_iteration()?;
+    let learned = controller.end_iteration()?;
     let dhat = controller.estimate().clone();
     let predicted = match predict_next_trial(scenario, arm, q, qd, &ran_with, &dhat) {
         Ok(p) => Predicted::Trial(p),
@@ -294,5 +315,37 @@ pub fn learn(
         predicted,
         limits,
         gate,
+        carried: controller.learner().carried(),
+        notice: learned.notice,
     })
+}
+
+/// Puts `controller` where the step that made `previous` left it: its d̂, and what its law
+/// carried.
+fn resume(
+    controller: &mut DobIlc,
+    scenario: &ValidScenario,
+    previous: Previous<'_>,
+) -> Result<(), TrialError> {
+    let file = || previous.label.to_string();
+    controller
+        .set_estimate(previous.dhat)
+        .map_err(|source| TrialError::Feedforward {
+            file: file(),
+            source,
+        })?;
+    if controller.learner().carried().is_some() {
+        let carried = previous.carried.ok_or_else(|| TrialError::CarryMissing {
+            law: scenario.learning.law.name().as_str(),
+            file: file(),
+        })?;
+        controller
+            .learner_mut()
+            .restore(carried)
+            .map_err(|source| TrialError::Carry {
+                file: file(),
+                source,
+            })?;
+    }
+    Ok(())
 }

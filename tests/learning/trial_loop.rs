@@ -13,30 +13,46 @@ use mj_ilc::studies::{checked_run, trial};
 
 use super::common::{mj_ilc, stderr};
 
-/// `trials` alternating trials and steps through files in `dir`; each trial's figures.
+/// `trials` alternating trials and steps through files in `dir`, on the scenario's plant; each
+/// trial's figures.
 fn through_files(
     s: &ValidScenario,
     dir: &Path,
     trials: usize,
 ) -> Vec<mj_ilc::experiment::IterationStats> {
-    let arm = s.load_plant().unwrap();
+    through_files_on(s, s.load_plant().unwrap().as_ref(), dir, trials)
+}
+
+/// The same on the plant `arm`. What the law carries goes through a JSON file as `learn`
+/// writes it in its account (serde_json, shortest round-trip numbers).
+fn through_files_on(
+    s: &ValidScenario,
+    arm: &dyn mj_ilc::plant::PlantFactory,
+    dir: &Path,
+    trials: usize,
+) -> Vec<mj_ilc::experiment::IterationStats> {
     let (n, samples) = (arm.info().dof(), s.steps() + 1);
-    let mut previous: Option<std::path::PathBuf> = None;
+    let mut previous: Option<(std::path::PathBuf, Option<serde_json::Value>)> = None;
     let mut out = Vec::new();
     for k in 1..=trials {
         let dhat = previous
             .as_ref()
-            .map(|p| read_feedforward(p, n, s.dt, samples).unwrap());
-        let played = trial::play(s, arm.as_ref(), dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
+            .map(|(p, _)| read_feedforward(p, n, s.dt, samples).unwrap());
+        let played = trial::play(s, arm, dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
         let log = dir.join(format!("trial_{k}.csv"));
         write_trial_log(&log, &played.trace).unwrap();
         let read = read_trial_log(&log, n, s.dt, samples).unwrap();
+        let carried = previous.as_ref().and_then(|(_, c)| c.as_ref());
         let step = trial::learn(
             s,
             arm.info(),
             &read.q,
             &read.qd,
-            dhat.as_ref().map(|d| (d, "d̂")),
+            dhat.as_ref().map(|dhat| trial::Previous {
+                dhat,
+                label: "d̂",
+                carried,
+            }),
         )
         .unwrap();
         // The step saw the trial the controller played.
@@ -47,16 +63,28 @@ fn through_files(
         );
         let next = dir.join(format!("dhat_{}.csv", k + 1));
         write_feedforward(&next, s.dt, &step.dhat).unwrap();
-        previous = Some(next);
+        let carried = step.carried.map(|c| {
+            let file = dir.join(format!("carried_{}.json", k + 1));
+            std::fs::write(&file, serde_json::to_string(&c).unwrap()).unwrap();
+            serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap()
+        });
+        previous = Some((next, carried));
         out.push(played.stats);
     }
     out
 }
 
 fn in_process(s: &ValidScenario, iterations: usize) -> Vec<mj_ilc::experiment::IterationStats> {
+    in_process_on(s, s.load_plant().unwrap().as_ref(), iterations)
+}
+
+fn in_process_on(
+    s: &ValidScenario,
+    arm: &dyn mj_ilc::plant::PlantFactory,
+    iterations: usize,
+) -> Vec<mj_ilc::experiment::IterationStats> {
     let s = s.with(|s| s.iterations = iterations).unwrap();
-    let arm = s.load_plant().unwrap();
-    checked_run::run_outcome(&s, arm.as_ref(), &mut |_, _| {})
+    checked_run::run_outcome(&s, arm, &mut |_, _| {})
         .unwrap()
         .iterations
 }
@@ -91,6 +119,25 @@ fn twenty_trials_through_files_are_the_in_process_run_for_the_inverse_model_law(
     s.learning.law = Law::InverseModel { gamma: 1.0 };
     let s = s.validate().unwrap();
     same(&through_files(&s, dir.path(), 20), &in_process(&s, 20));
+}
+
+/// The norm-optimal law on `distributed` (uniform rods the point-mass model misjudges), where it
+/// measures after k = 3 that the plant departs from its model at high frequency and switches to
+/// its robust weight (tests/learning/norm_optimal.rs): 20 trials through files, what the law
+/// carries (its last run, the weight in force, the switch) kept in JSON between the steps, are
+/// the in-process run to the bit.
+#[test]
+fn twenty_trials_through_files_are_the_in_process_run_for_the_norm_optimal_law() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = Scenario::default();
+    s.learning.law = Law::NormOptimal(mj_ilc::scenario::NormOptimalSpec::default());
+    let s = s.validate().unwrap();
+    let arm = mj_ilc::plant::PlantVariant::find("distributed")
+        .unwrap()
+        .load(s.dt)
+        .unwrap();
+    let trials = through_files_on(&s, &arm, dir.path(), 20);
+    same(&trials, &in_process_on(&s, &arm, 20));
 }
 
 /// `learn` on the paper's scenario, 3 ms long, with the log `text` in `dir`.
@@ -162,14 +209,14 @@ fn bad_logs_are_refused_naming_the_file_and_the_line() {
     );
 }
 
-#[test]
-fn the_command_line_loop_of_trial_and_learn_is_the_main_job() {
+/// Three trials and learning steps through the command line with the flags `short`, then the
+/// main job: the same RMS error trial by trial, as printed; the last account names `law`.
+fn command_line_loop(short: &[&str], law: &str) {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let short = ["--duration", "1", "--lead-samples", "1"];
     let run = |args: &[&str]| {
         let mut all = args.to_vec();
-        all.extend_from_slice(&short);
+        all.extend_from_slice(short);
         let o = mj_ilc(d, &all);
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
         super::common::stdout(&o)
@@ -201,13 +248,30 @@ fn the_command_line_loop_of_trial_and_learn_is_the_main_job() {
     }
     let account: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("d4.json")).unwrap()).unwrap();
-    assert_eq!(account["law"], "paper");
+    assert_eq!(account["law"], law);
     run(&["--iterations", "3", "--no-plots", "--out", "main"]);
     let summary = super::common::summary(&d.join("main"));
     for (k, said) in rms.iter().enumerate() {
         let e = summary["iterations"][k]["rms_error"].as_f64().unwrap();
         assert_eq!(said, &format!("{e:.5e}"), "trial {}", k + 1);
     }
+}
+
+#[test]
+fn the_command_line_loop_of_trial_and_learn_is_the_main_job() {
+    command_line_loop(&["--duration", "1", "--lead-samples", "1"], "paper");
+}
+
+/// The norm-optimal law carries its last run from step to step in the account beside each
+/// feed-forward, which the next `learn` reads: the loop is the main job through the command line
+/// too (its printed errors fall by two orders a trial, so a step that lost what it carried would
+/// show).
+#[test]
+fn the_command_line_loop_carries_the_norm_optimal_laws_state_in_the_account() {
+    command_line_loop(
+        &["--duration", "1", "--law", "norm_optimal"],
+        "norm_optimal",
+    );
 }
 
 #[test]
@@ -238,7 +302,12 @@ fn the_predicted_next_trial_is_the_trial_flown_to_within_one_percent() {
             }
         }
         let (q, qd) = (played.trace.q.to_matrix(), played.trace.qd.to_matrix());
-        let step = trial::learn(&s, arm.info(), &q, &qd, dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
+        let previous = dhat.as_ref().map(|dhat| trial::Previous {
+            dhat,
+            label: "d̂",
+            carried: None,
+        });
+        let step = trial::learn(&s, arm.info(), &q, &qd, previous).unwrap();
         assert!(
             step.gate.passes(),
             "the paper's steps pass the gate: {:?}",
@@ -289,33 +358,46 @@ fn the_gate_refuses_a_step_beyond_the_limits_with_exit_4_and_force_writes_it() {
     assert!(account["predicted"]["max_abs_torque"][1].as_f64().unwrap() > 200.0);
 }
 
+/// A law that carries state, given a previous feed-forward without the account that carries
+/// it (or with another law's), is refused with exit 2 naming the account; nothing is written.
 #[test]
-fn a_law_that_keeps_state_between_trials_is_refused_for_now() {
+fn a_carrying_law_without_its_account_is_refused_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    assert!(
-        mj_ilc(d, &["trial", "--duration", "0.5", "--log-out", "t.csv"])
-            .status
-            .success()
-    );
-    let o = mj_ilc(
-        d,
-        &[
+    let ok = |args: &[&str]| assert!(mj_ilc(d, args).status.success(), "{args:?}");
+    let short = ["--duration", "0.5"];
+    ok(&[&["trial", "--log-out", "t.csv"][..], &short].concat());
+    ok(&[&["learn", "--log", "t.csv", "--out", "d2.csv"][..], &short].concat());
+    let learn = |previous: &str| {
+        let args = [
             "learn",
-            "--duration",
-            "0.5",
             "--law",
             "norm_optimal",
             "--log",
             "t.csv",
+            "--previous",
+            previous,
             "--out",
-            "d.csv",
-        ],
-    );
+            "d3.csv",
+        ];
+        mj_ilc(d, &[&args[..], &short].concat())
+    };
+    // The account beside d2.csv is the paper law's.
+    let o = learn("d2.csv");
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("learning.law norm_optimal: it keeps state"),
+        stderr(&o).contains("d2.json: written by learning.law paper"),
         "{}",
         stderr(&o)
     );
+    std::fs::copy(d.join("d2.csv"), d.join("alone.csv")).unwrap();
+    let o = learn("alone.csv");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("learning.law norm_optimal carries its state")
+            && stderr(&o).contains("alone.json: not found"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!d.join("d3.csv").exists() && !d.join("d3.json").exists());
 }

@@ -53,6 +53,23 @@ fn failure(e: TrialError) -> Failure {
     Failure::run(e)
 }
 
+/// A learning step's failure; one that misses what the law carried names the account it read.
+fn carry_failure(
+    e: TrialError,
+    previous: Option<&std::path::Path>,
+    account: Option<&trial_log::StepAccount>,
+) -> Failure {
+    let (TrialError::CarryMissing { .. }, Some(previous)) = (&e, previous) else {
+        return failure(e);
+    };
+    let json = previous.with_extension("json");
+    let why = match account {
+        None => "not found".to_string(),
+        Some(a) => format!("written by learning.law {}", a.law),
+    };
+    Failure::input(format!("{e} ({}: {why})", json.display()))
+}
+
 fn log_failure(e: LogError) -> Failure {
     Failure::input(e)
 }
@@ -116,7 +133,12 @@ struct Account<'a> {
     /// The controller's torque limits [lower, upper] per joint, N·m; `null`: unlimited.
     limits: Option<&'a [[f64; 2]]>,
     gate: GateAccount<'a>,
+    /// A change the law made to itself with this step.
+    notice: Option<&'a str>,
     scenario: &'a mj_ilc::scenario::Scenario,
+    /// What the law carries to the next step (read back from here by it); `null` for a law
+    /// that carries nothing.
+    carried: Option<&'a serde_json::Value>,
 }
 
 /// The gate's verdict as the account writes it.
@@ -143,14 +165,29 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
         .as_ref()
         .map(|p| p.display().to_string())
         .unwrap_or_default();
+    let law = scenario.learning.law.name().as_str();
+    let account = match &args.previous {
+        Some(p) => {
+            trial_log::read_account(&p.with_extension("json"), n, samples).map_err(log_failure)?
+        }
+        None => None,
+    };
+    let carried = account
+        .as_ref()
+        .filter(|a| a.law == law)
+        .and_then(|a| a.carried.as_ref());
     let step = trial::learn(
         &scenario,
         arm.info(),
         &log.q,
         &log.qd,
-        previous.as_ref().map(|d| (d, label.as_str())),
+        previous.as_ref().map(|dhat| trial::Previous {
+            dhat,
+            label: &label,
+            carried,
+        }),
     )
-    .map_err(failure)?;
+    .map_err(|e| carry_failure(e, args.previous.as_deref(), account.as_ref()))?;
     let passed = step.gate.passes();
     if !passed && !args.force {
         return Err(Failure {
@@ -169,7 +206,7 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
     }
     let account = Account {
         format: 1,
-        law: scenario.learning.law.name().as_str(),
+        law,
         log: &args.log,
         previous: args.previous.as_deref(),
         joints: n,
@@ -184,7 +221,9 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
             refusals: &step.gate.refusals,
             forced: !passed,
         },
+        notice: step.notice.as_deref(),
         scenario: &scenario,
+        carried: step.carried.as_ref(),
     };
     let json = args.out.with_extension("json");
     trial_log::write_feedforward(&args.out, dt, &step.dhat).map_err(Failure::output)?;
@@ -201,5 +240,8 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
         args.out.display(),
         json.display()
     );
+    if let Some(notice) = &step.notice {
+        outln!("learn: {notice}");
+    }
     Ok(())
 }

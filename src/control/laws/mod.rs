@@ -11,7 +11,7 @@ pub use inverse_model::InverseModelLaw;
 pub use lq::{minimise, Cost};
 pub use no_learning::NoLearning;
 pub use norm_optimal::{
-    high_frequency_mismatch, switch_to_robust, NormOptimalError, NormOptimalLaw,
-    NormOptimalWeights, SolveReport,
+    high_frequency_mismatch, switch_to_robust, CarryMismatch, LastRun, NormOptimalCarry,
+    NormOptimalError, NormOptimalLaw, NormOptimalWeights, SolveReport, Switched,
 };
 pub use paper::PaperLaw;

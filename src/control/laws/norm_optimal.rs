@@ -25,6 +25,7 @@
 use std::sync::Mutex;
 
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 
 use super::lq::{minimise, Cost};
 use crate::control::learning::{Learned, LearningError, LearningLaw, Record, UpdateInput};
@@ -65,6 +66,83 @@ struct Solved {
     report: SolveReport,
 }
 
+/// What the norm-optimal law carries from one update to the next ([`LearningLaw::carried`]):
+/// a learning step made from files keeps it in its account, and the next one restores it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormOptimalCarry {
+    /// Updates made so far.
+    pub updates: usize,
+    /// The step weight s in force, per joint, 1/(N·m)² (the scenario's s, or s_robust once
+    /// the law switched).
+    pub s_now: Vec<f64>,
+    /// The largest high-frequency mismatch measured so far; `null` before the second update.
+    pub mismatch: Option<f64>,
+    /// When the law switched to s_robust; `null` if it has not.
+    pub switched: Option<Switched>,
+    /// The last update's record and d̂, against which the next measures the model's
+    /// high-frequency mismatch; `null` before the first update.
+    pub last_run: Option<LastRun>,
+}
+
+/// When the norm-optimal law switched to its robust weight.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Switched {
+    /// The update that measured the mismatch (from 1).
+    pub update: usize,
+    /// The mismatch it measured.
+    pub mismatch: f64,
+}
+
+/// One update's record error and the d̂ it ran with, sample-major.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LastRun {
+    /// e(t_i), i = 0 … N, joint by joint within a sample, rad.
+    pub error: Vec<f64>,
+    /// d̂(t_i), i = 0 … N − 1, joint by joint within a sample, N·m.
+    pub dhat: Vec<f64>,
+}
+
+/// What the norm-optimal law was given to restore, and how it differs from what it carries.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("not what the norm-optimal law carries: {0}")]
+pub struct CarryMismatch(String);
+
+impl NormOptimalCarry {
+    /// Whether this is something a law of `n` joints can take up (and why not).
+    fn check(&self, n: usize) -> Result<(), CarryMismatch> {
+        let bad = |what: String| Err(CarryMismatch(what));
+        if self.s_now.len() != n {
+            return bad(format!(
+                "s_now has {} entries for {n} joints",
+                self.s_now.len()
+            ));
+        }
+        if self.s_now.iter().any(|s| !s.is_finite() || *s < 0.0) {
+            return bad("s_now has an entry that is not a finite number ≥ 0".into());
+        }
+        if self.mismatch.is_some_and(|m| !m.is_finite())
+            || self.switched.is_some_and(|s| !s.mismatch.is_finite())
+        {
+            return bad("a mismatch that is not finite".into());
+        }
+        if let Some(run) = &self.last_run {
+            let (e, u) = (run.error.len(), run.dhat.len());
+            if e % n != 0 || e < n || u + n != e {
+                return bad(format!(
+                    "last_run has {e} errors and {u} d̂ values: expected (N + 1)·{n} and N·{n}"
+                ));
+            }
+            if run.error.iter().chain(&run.dhat).any(|v| !v.is_finite()) {
+                return bad("last_run has a value that is not finite".into());
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Why the last update learned nothing.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -78,6 +156,17 @@ pub enum NormOptimalError {
          cannot be copied (NominalModel::try_clone_box)"
     )]
     NotCopyable,
+    /// The carried last run is of another horizon than this record.
+    #[error(
+        "the last run the law carries has {carried} samples; this record has {record} (a \
+         learning step restored from another scenario's account?)"
+    )]
+    Horizon {
+        /// Samples (times joints) carried.
+        carried: usize,
+        /// Samples (times joints) of the record.
+        record: usize,
+    },
     /// The weights are not one per joint.
     #[error("the norm-optimal weights q, r, s, s_robust have {lengths:?} entries: expected {joints} each")]
     Weights {
@@ -221,6 +310,12 @@ impl NormOptimalLaw {
         let u: Vec<f64> = (0..steps)
             .flat_map(|i| dhat.column(i).iter().copied().collect::<Vec<f64>>())
             .collect();
+        if let Some((e_before, _)) = self.last_run.as_ref().filter(|(b, _)| b.len() != e.len()) {
+            return Err(NormOptimalError::Horizon {
+                carried: e_before.len(),
+                record: e.len(),
+            });
+        }
         if let Some((e_before, u_before)) = self.last_run.replace((e.clone(), u.clone())) {
             // The change of d̂ as applied (after any clipping or freezing), its predicted effect,
             // and how far the measured change of the error departs from it.
@@ -296,6 +391,36 @@ impl LearningLaw for NormOptimalLaw {
             _ => None,
         };
         Ok(Learned { notice })
+    }
+
+    fn carried(&self) -> Option<serde_json::Value> {
+        let carry = NormOptimalCarry {
+            updates: self.updates,
+            s_now: self.s_now.clone(),
+            mismatch: self.mismatch,
+            switched: self
+                .switched
+                .map(|(update, mismatch)| Switched { update, mismatch }),
+            last_run: self.last_run.as_ref().map(|(error, dhat)| LastRun {
+                error: error.clone(),
+                dhat: dhat.clone(),
+            }),
+        };
+        serde_json::to_value(carry).ok()
+    }
+
+    fn restore(&mut self, carried: &serde_json::Value) -> Result<(), LearningError> {
+        let carry = NormOptimalCarry::deserialize(carried)
+            .map_err(|e| LearningError::new(CarryMismatch(e.to_string())))?;
+        carry
+            .check(self.weights.q.len())
+            .map_err(LearningError::new)?;
+        self.updates = carry.updates;
+        self.s_now = carry.s_now;
+        self.mismatch = carry.mismatch;
+        self.switched = carry.switched.map(|s| (s.update, s.mismatch));
+        self.last_run = carry.last_run.map(|r| (r.error, r.dhat));
+        Ok(())
     }
 }
 
@@ -392,6 +517,68 @@ mod tests {
             .unwrap_err();
         assert!(e.to_string().contains("not finite"), "{e}");
         assert_eq!(law.last_solve(), None);
+    }
+
+    /// What the law carries reads back to the same law state; a carry of another arm, a
+    /// horizon that does not add up, or a non-finite weight is refused, leaving the law as it
+    /// was.
+    #[test]
+    fn what_the_law_carries_restores_and_a_wrong_carry_is_refused() {
+        let weights = NormOptimalWeights {
+            q: vec![1.0; 2],
+            r: vec![1e-16; 2],
+            s: vec![0.0; 2],
+            s_robust: vec![1e-9; 2],
+            mismatch_limit: Some(1.5),
+        };
+        let feedback = FeedbackLaw::new(FeedbackForm::ModelBased, FeedbackGains::paper(2));
+        let make = || {
+            NormOptimalLaw::new(
+                feedback.clone(),
+                &TwoLinkArm::PAPER,
+                Trajectory::paper(),
+                1e-3,
+                weights.clone(),
+            )
+            .unwrap()
+        };
+        let carry = NormOptimalCarry {
+            updates: 4,
+            s_now: vec![1e-9, 1e-9],
+            mismatch: Some(2.33),
+            switched: Some(Switched {
+                update: 3,
+                mismatch: 2.33,
+            }),
+            last_run: Some(LastRun {
+                error: vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+                dhat: vec![1.0, 2.0, 3.0, 4.0],
+            }),
+        };
+        let value = serde_json::to_value(&carry).unwrap();
+        let mut law = make();
+        law.restore(&value).unwrap();
+        assert_eq!(law.carried().unwrap(), value);
+        assert_eq!(law.switched_after(), Some(3));
+        let fresh = make().carried().unwrap();
+        let refused = |change: &dyn Fn(&mut NormOptimalCarry)| {
+            let mut c = carry.clone();
+            change(&mut c);
+            let mut law = make();
+            let e = law.restore(&serde_json::to_value(&c).unwrap()).unwrap_err();
+            assert_eq!(law.carried().unwrap(), fresh, "{e}");
+            e.to_string()
+        };
+        assert!(refused(&|c| c.s_now.push(0.0)).contains("3 entries for 2 joints"));
+        assert!(refused(&|c| c.s_now[1] = -1.0).contains("≥ 0"));
+        assert!(
+            refused(&|c| c.last_run.as_mut().unwrap().dhat.pop().map_or((), |_| ()))
+                .contains("expected (N + 1)·2 and N·2")
+        );
+        let e = make()
+            .restore(&serde_json::json!({"updates": 1}))
+            .unwrap_err();
+        assert!(e.to_string().contains("missing field"), "{e}");
     }
 
     /// Weights of another length than the model's joints are refused when the law is built.
