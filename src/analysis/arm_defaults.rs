@@ -101,6 +101,15 @@ pub fn fill(
     let mut s = scenario.clone();
     let mut filled = Filled { keys: Vec::new() };
     let n = arm.dof();
+    if s.learning.output == crate::scenario::LearningOutput::Reference && s.gains.eta.is_none() {
+        s.gains.eta = Some(s.gains.reference_eta());
+        filled.keys.push((
+            "gains.eta".into(),
+            "0.5/σ s per joint: with learning.output \"reference\", each trial takes half the \
+             error where the servos track"
+                .into(),
+        ));
+    }
     if n == 2 {
         if s.gains.eta.is_none() {
             s.gains.eta = Some(s.gains.eta().clone());

@@ -173,6 +173,22 @@ impl DobIlc {
         }
     }
 
+    /// The same controller with a position reference for its output instead of a torque: at
+    /// each sample it sends q_ref = q_d + Δq for the plant's own servos to track, Δq learned by
+    /// its law from the errors as d̂ is (the learner's signal is then Δq, rad). Its torque
+    /// limits, if any, no longer apply: the servos' forces are the plant's.
+    pub fn with_reference_output(mut self) -> Self {
+        self.command.reference = Some(DVector::zeros(self.q.len()));
+        self.limits = None;
+        self.learner.drop_limits();
+        self
+    }
+
+    /// Whether the output is a position reference ([`DobIlc::with_reference_output`]).
+    pub fn outputs_reference(&self) -> bool {
+        self.command.reference.is_some()
+    }
+
     /// The learner: d̂, and what its law carries between updates.
     pub fn learner(&self) -> &Learner {
         &self.learner
@@ -181,6 +197,25 @@ impl DobIlc {
     /// The learner, to restore what its law carried after an earlier trial.
     pub fn learner_mut(&mut self) -> &mut Learner {
         &mut self.learner
+    }
+
+    /// Law (16)'s torque for the state, errors and feed-forward in the command, saturated at
+    /// the limits.
+    fn torque_now(&mut self) {
+        let c = &mut self.command;
+        let input = FeedbackInput {
+            qdd_desired: &self.reference.qdd,
+            q: &self.q,
+            qd: &self.qd,
+            e: &c.e,
+            ed: &c.ed,
+        };
+        self.feedback
+            .torque(&input, self.model.as_mut(), &c.dhat, &mut c.tau);
+        c.demand.copy_from(&c.tau);
+        if let Some(limits) = &self.limits {
+            limits.saturate(&mut c.tau, &mut c.saturation);
+        }
     }
 
     /// The nominal model.
@@ -305,19 +340,16 @@ impl Controller for DobIlc {
             Feedforward::Learned => c.dhat.copy_from(&self.learner.estimates().column(i)),
             Feedforward::NominalGravity => self.model.gravity(&self.q, &mut c.dhat),
         }
-        let input = FeedbackInput {
-            qdd_desired: &r.qdd,
-            q: &self.q,
-            qd: &self.qd,
-            e: &c.e,
-            ed: &c.ed,
-        };
-        self.feedback
-            .torque(&input, self.model.as_mut(), &c.dhat, &mut c.tau);
-        c.demand.copy_from(&c.tau);
-        if let Some(limits) = &self.limits {
-            limits.saturate(&mut c.tau, &mut c.saturation);
+        if let Some(q_ref) = &mut c.reference {
+            for j in 0..q_ref.len() {
+                q_ref[j] = r.q[j] + c.dhat[j];
+            }
+            c.tau.fill(0.0);
+            c.demand.fill(0.0);
+        } else {
+            self.torque_now();
         }
+        let (c, r) = (&mut self.command, &self.reference);
         let record = self.learner.record_mut();
         for (j, s) in c.saturation.iter().enumerate() {
             record.saturation[(j, i)] = *s;

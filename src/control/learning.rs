@@ -217,6 +217,11 @@ impl Learner {
         true
     }
 
+    /// Learns without regard to torque limits (a controller whose output is a reference).
+    pub(super) fn drop_limits(&mut self) {
+        self.limits = None;
+    }
+
     /// What the law carries to its next update besides d̂ ([`LearningLaw::carried`]).
     pub fn carried(&self) -> Option<serde_json::Value> {
         self.law.carried()

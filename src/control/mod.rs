@@ -49,6 +49,11 @@ pub struct Command {
     pub q_desired: DVector<f64>,
     /// Desired velocity q̇_d, rad/s.
     pub qd_desired: DVector<f64>,
+    /// The position reference the plant's own servos are to track, q_d + Δq with the learned
+    /// correction Δq (`dhat` then holds Δq, rad), for a controller whose output is a reference
+    /// ([`DobIlc::with_reference_output`]); `tau` and `demand` are then zero. `None`: the
+    /// output is `tau`.
+    pub reference: Option<DVector<f64>>,
 }
 
 impl Command {
@@ -64,6 +69,7 @@ impl Command {
             dhat: z(),
             q_desired: z(),
             qd_desired: z(),
+            reference: None,
         }
     }
 }

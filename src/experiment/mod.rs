@@ -246,15 +246,25 @@ fn iterate(
         let d = d_all.column(i);
         let d = d.as_slice();
         trace.push(t, q, qd, cmd, d);
-        if !cmd.tau.iter().all(|x| x.is_finite()) {
+        let output = cmd.reference.as_ref().unwrap_or(&cmd.tau);
+        if !output.iter().all(|x| x.is_finite()) {
+            let what = if cmd.reference.is_some() {
+                "reference"
+            } else {
+                "torque"
+            };
             return Ok(Some(Divergence {
                 k,
                 t,
-                reason: "the controller's torque became non-finite".into(),
+                reason: format!("the controller's {what} became non-finite"),
             }));
         }
         if i < n {
-            match plant.step(cmd.tau.as_slice(), d) {
+            let stepped = match &cmd.reference {
+                Some(q_ref) => plant.step_reference(q_ref.as_slice(), d),
+                None => plant.step(cmd.tau.as_slice(), d),
+            };
+            match stepped {
                 Ok(()) => {}
                 Err(StepError::Lost(lost)) => return Err(lost),
                 Err(e) => {

@@ -57,6 +57,9 @@ pub struct ActuatorInfo {
     pub fixed_gain: Option<f64>,
     /// No bias term (`mjBIAS_NONE`).
     pub no_bias: bool,
+    /// A position servo (MJCF `<position>`): fixed gain kp > 0 and the affine bias
+    /// −kp·length − kv·velocity, so its control is the position (times gear) it drives to.
+    pub position_servo: bool,
     /// The gain and bias parameters are all zero: the actuator applies no force.
     pub inert: bool,
     /// First gear component (the torque scale for a joint transmission).
@@ -456,6 +459,11 @@ impl Model {
                     fixed_gain: (gaintype[i] as u32 == ffi::mjtGain__mjGAIN_FIXED)
                         .then_some(gainprm[ngain * i]),
                     no_bias: biastype[i] as u32 == ffi::mjtBias__mjBIAS_NONE,
+                    position_servo: gaintype[i] as u32 == ffi::mjtGain__mjGAIN_FIXED
+                        && biastype[i] as u32 == ffi::mjtBias__mjBIAS_AFFINE
+                        && gainprm[ngain * i] > 0.0
+                        && biasprm[nbias * i] == 0.0
+                        && biasprm[nbias * i + 1] == -gainprm[ngain * i],
                     inert: gainprm[ngain * i..ngain * (i + 1)]
                         .iter()
                         .chain(&biasprm[nbias * i..nbias * (i + 1)])

@@ -186,7 +186,10 @@ impl PlantFactory for AnalyticArm {
         &self.info
     }
 
-    fn plant(&self, _: PlantOptions) -> Result<Box<dyn Plant>, PlantError> {
+    fn plant(&self, options: PlantOptions) -> Result<Box<dyn Plant>, PlantError> {
+        if options.servos {
+            return Err(self.unsupported("position servos (learning.output \"reference\")"));
+        }
         Ok(Box::new(AnalyticPlant::new(self.copy()?, self.info.dt)))
     }
 

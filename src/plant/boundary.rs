@@ -91,6 +91,26 @@ pub trait Plant: Send {
     /// The state became non-finite, or the simulator flagged an instability; the run stops.
     fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError>;
 
+    /// Advances by one step with the position reference `q_ref` (rad, or m) for the arm's own
+    /// servos to track, and the disturbance `d` (N·m, felt as −d), both held over the step: a
+    /// plant made with [`PlantOptions::servos`].
+    ///
+    /// # Errors
+    /// As [`Plant::step`]; a plant without servos refuses every reference.
+    fn step_reference(&mut self, q_ref: &[f64], d: &[f64]) -> Result<(), StepError> {
+        let _ = (q_ref, d);
+        Err(StepError::Simulator {
+            simulator: "the plant".into(),
+            message: "it takes torques, not position references (made without servos)".into(),
+        })
+    }
+
+    /// Whether the plant's own servos track references ([`Plant::step_reference`]) rather
+    /// than taking torques.
+    fn takes_references(&self) -> bool {
+        false
+    }
+
     /// Warnings the plant raised since the last reset that did not stop it.
     fn warnings(&self) -> Vec<PlantWarning> {
         Vec::new()
@@ -103,11 +123,18 @@ pub struct PlantOptions {
     /// The arm's motors clamp at their torque limits ([`super::TorqueLimit`]); `false` is the
     /// same arm with unlimited motors (the paper's).
     pub motor_limits: bool,
+    /// The arm's own position servos are left on, as published, and track the reference the
+    /// controller sends ([`Plant::step_reference`]); `false`: the controller's torque drives
+    /// the joints.
+    pub servos: bool,
 }
 
 impl Default for PlantOptions {
     fn default() -> Self {
-        PlantOptions { motor_limits: true }
+        PlantOptions {
+            motor_limits: true,
+            servos: false,
+        }
     }
 }
 

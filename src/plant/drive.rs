@@ -36,6 +36,9 @@ pub(crate) struct DrivenJoint {
     pub actuators: Vec<String>,
     /// The torque the model lets it apply.
     pub limit: TorqueLimit,
+    /// The joint's one actuator if it is a position servo, with its gear: the model as
+    /// published tracks a reference through it (control = gear × position).
+    pub servo: Option<(usize, f64)>,
 }
 
 /// The chain the controller drives, base to tip.
@@ -363,6 +366,12 @@ fn drives(
             kind,
             actuators: on.iter().map(|&a| actuators[a].name.clone()).collect(),
             limit,
+            servo: match on.as_slice() {
+                [a] if actuators[*a].no_dynamics && actuators[*a].position_servo => {
+                    Some((*a, actuators[*a].gear))
+                }
+                _ => None,
+            },
         });
     }
     out

@@ -25,6 +25,9 @@ pub struct MujocoArm {
     model: Arc<Model>,
     /// The same arm without its motors' limits, made on first use.
     unlimited: OnceLock<Option<Arc<Model>>>,
+    /// The arm as published, its actuators as the file has them (timed to the control period),
+    /// for plants that track references with its own servos.
+    published: Arc<Model>,
     driven: Arc<DrivenChain>,
     info: ArmInfo,
 }
@@ -138,8 +141,9 @@ impl MujocoArm {
                     reason,
                 }
             })?;
-        driven.apply(&mut model);
         model.set_timestep(dt);
+        let published = Arc::new(model.try_clone()?);
+        driven.apply(&mut model);
         let info = ArmInfo {
             name: source.name,
             sha256: source.sha256,
@@ -157,6 +161,7 @@ impl MujocoArm {
         Ok(MujocoArm {
             model: Arc::new(model),
             unlimited: OnceLock::new(),
+            published,
             driven: Arc::new(driven),
             info,
         })
@@ -180,6 +185,35 @@ impl MujocoArm {
                     what: "a copy of the model",
                 })
             })
+    }
+
+    /// A plant of the arm as published, tracking references with the position servo of every
+    /// chain joint.
+    fn servo_plant(&self) -> Result<Box<dyn Plant>, PlantError> {
+        let joints = &self.driven.joints;
+        let servos: Vec<(usize, f64)> = joints.iter().filter_map(|j| j.servo).collect();
+        if servos.len() != joints.len() {
+            let without: Vec<&str> = joints
+                .iter()
+                .filter(|j| j.servo.is_none())
+                .map(|j| j.name.as_str())
+                .collect();
+            return Err(PlantError::Mismatch {
+                arm: self.info.name.clone(),
+                what: format!(
+                    "learning.output \"reference\" needs one position servo (MJCF <position>, \
+                     no activation dynamics) on every joint the controller drives; none on {}",
+                    without.join(", ")
+                ),
+            });
+        }
+        let plant = MujocoPlant::with_servos(
+            Arc::clone(&self.published),
+            Arc::clone(&self.driven),
+            servos,
+        )
+        .map_err(|e| self.simulator_error(e))?;
+        Ok(Box::new(plant))
     }
 
     fn simulator_error(&self, e: MujocoError) -> PlantError {
@@ -231,6 +265,9 @@ impl PlantFactory for MujocoArm {
     }
 
     fn plant(&self, options: PlantOptions) -> Result<Box<dyn Plant>, PlantError> {
+        if options.servos {
+            return self.servo_plant();
+        }
         let plant = MujocoPlant::of_checked(
             self.model_for(options)?,
             Arc::clone(&self.driven),

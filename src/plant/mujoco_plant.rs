@@ -16,6 +16,8 @@ pub struct MujocoPlant {
     driven: Arc<DrivenChain>,
     /// Clamp the torque of joints driven through `qfrc_applied` at their limits.
     clamp: bool,
+    /// The servo of each chain joint, (actuator, gear), for a plant that tracks references.
+    servos: Option<Vec<(usize, f64)>>,
     /// The chain's q and q̇, copied out of the state after each step.
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -58,10 +60,23 @@ impl MujocoPlant {
             data: Data::try_new(model)?,
             driven,
             clamp,
+            servos: None,
             q: vec![0.0; n],
             qd: vec![0.0; n],
         };
         plant.read_state();
+        Ok(plant)
+    }
+
+    /// A plant stepping `model` as published, its servos `servos` (one per chain joint of
+    /// `driven`, (actuator, gear)) tracking the references of [`Plant::step_reference`].
+    pub(super) fn with_servos(
+        model: Arc<Model>,
+        driven: Arc<DrivenChain>,
+        servos: Vec<(usize, f64)>,
+    ) -> Result<Self, MujocoError> {
+        let mut plant = Self::of_checked(model, driven, false)?;
+        plant.servos = Some(servos);
         Ok(plant)
     }
 
@@ -90,6 +105,29 @@ impl MujocoPlant {
                     self.data.qfrc_applied_mut()[j.dof] = tau - d[k];
                 }
             }
+        }
+    }
+
+    /// After a step: the chain's state read, and an instability or a non-finite state made
+    /// an error.
+    fn after_step(&mut self) -> Result<(), StepError> {
+        self.read_state();
+        if let Some(w) = self.data.warnings().first_instability() {
+            return Err(StepError::Unstable {
+                simulator: "MuJoCo".into(),
+                warning: w.name().into(),
+            });
+        }
+        if self
+            .data
+            .qpos()
+            .iter()
+            .chain(self.data.qvel())
+            .all(|x| x.is_finite())
+        {
+            Ok(())
+        } else {
+            Err(StepError::NonFinite)
         }
     }
 
@@ -133,27 +171,36 @@ impl Plant for MujocoPlant {
         (&self.q, &self.qd)
     }
 
-    fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError> {
-        self.set_inputs(tau, d);
-        self.data.step().map_err(stopped)?;
-        self.read_state();
-        if let Some(w) = self.data.warnings().first_instability() {
-            return Err(StepError::Unstable {
+    fn takes_references(&self) -> bool {
+        self.servos.is_some()
+    }
+
+    fn step_reference(&mut self, q_ref: &[f64], d: &[f64]) -> Result<(), StepError> {
+        let Some(servos) = &self.servos else {
+            return Err(StepError::Simulator {
                 simulator: "MuJoCo".into(),
-                warning: w.name().into(),
+                message: "this plant's servos are switched off: it takes torques".into(),
+            });
+        };
+        for (k, (j, &(a, gear))) in self.driven.joints.iter().zip(servos).enumerate() {
+            // A position servo drives its length, gear × q, to its control.
+            self.data.ctrl_mut()[a] = gear * q_ref[k];
+            self.data.qfrc_applied_mut()[j.dof] = -d[k];
+        }
+        self.data.step().map_err(stopped)?;
+        self.after_step()
+    }
+
+    fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError> {
+        if self.servos.is_some() {
+            return Err(StepError::Simulator {
+                simulator: "MuJoCo".into(),
+                message: "this plant's servos track references: it takes q_ref, not torques".into(),
             });
         }
-        if self
-            .data
-            .qpos()
-            .iter()
-            .chain(self.data.qvel())
-            .all(|x| x.is_finite())
-        {
-            Ok(())
-        } else {
-            Err(StepError::NonFinite)
-        }
+        self.set_inputs(tau, d);
+        self.data.step().map_err(stopped)?;
+        self.after_step()
     }
 
     fn warnings(&self) -> Vec<PlantWarning> {

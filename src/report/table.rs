@@ -6,14 +6,16 @@ use crate::experiment::IterationStats;
 
 /// The header of the per-iteration table for `n` joints: k, max|e_j| per joint, the RMS error,
 /// max|τ_j| per joint, and for a `limited` controller the samples at which it saturated (summed
-/// over the joints; `summary.json` has them per joint).
-pub fn table_header(n: usize, limited: bool) -> String {
+/// over the joints; `summary.json` has them per joint). Without `torques` (a controller whose
+/// output is a position reference, which applies no torque of its own) the τ columns are left
+/// out.
+pub fn table_header(n: usize, limited: bool, torques: bool) -> String {
     let mut h = format!("{:>5}", "k");
     for j in 1..=n {
         let _ = write!(h, "  {:>12}", format!("max|e{j}| rad"));
     }
     let _ = write!(h, "  {:>12}", "RMS e rad");
-    for j in 1..=n {
+    for j in (1..=n).filter(|_| torques) {
         let _ = write!(h, "  {:>11}", format!("max|τ{j}| N·m"));
     }
     if limited {
@@ -23,13 +25,13 @@ pub fn table_header(n: usize, limited: bool) -> String {
 }
 
 /// One row of the per-iteration table (columns of [`table_header`]).
-pub fn table_row(s: &IterationStats, limited: bool) -> String {
+pub fn table_row(s: &IterationStats, limited: bool, torques: bool) -> String {
     let mut row = format!("{:>5}", s.k);
     for e in &s.max_abs_error {
         let _ = write!(row, "  {e:>12.5e}");
     }
     let _ = write!(row, "  {:>12.5e}", s.rms_error);
-    for t in &s.max_abs_torque {
+    for t in s.max_abs_torque.iter().filter(|_| torques) {
         let _ = write!(row, "  {:>11}", torque(*t));
     }
     if limited {
@@ -48,7 +50,8 @@ fn torque(v: f64) -> String {
 
 /// The driven joints, how the torque reaches each and their limits, with where each limit comes
 /// from; `None` for an arm of plain unlimited torque motors (the paper's), which needs no word.
-pub fn joints_table(arm: &crate::plant::ArmInfo) -> Option<String> {
+/// With `servos`, the plant tracks references with its own position servos, left as published.
+pub fn joints_table(arm: &crate::plant::ArmInfo, servos: bool) -> Option<String> {
     use crate::plant::{DriveKind, LimitSource};
     let plain = arm.joints.iter().all(|j| {
         matches!(j.drive, DriveKind::Motor | DriveKind::Direct)
@@ -63,6 +66,8 @@ pub fn joints_table(arm: &crate::plant::ArmInfo) -> Option<String> {
     );
     for (i, j) in arm.joints.iter().enumerate() {
         let drive = match (j.drive, j.actuators.as_slice()) {
+            (DriveKind::Direct, _) if servos => "the plant's own servo".into(),
+            (_, [a]) if servos => format!("'{a}' servo, as published"),
             (DriveKind::Motor, [a]) => format!("motor '{a}'"),
             (DriveKind::ActuatorMadeMotor, [a]) => format!("'{a}' made a torque motor"),
             (DriveKind::Applied, []) => "applied (no actuator)".into(),

@@ -12,6 +12,7 @@ use nalgebra::DMatrix;
 use super::write::write_via_temp;
 use super::OutputError;
 use crate::experiment::Trace;
+use crate::scenario::LearningOutput;
 
 /// The first line of a trial log this tool writes (optional when read; if present, its format
 /// must be 1).
@@ -39,7 +40,8 @@ pub struct TrialLog {
     pub q: DMatrix<f64>,
     /// Joint velocities, rad/s (m/s): the log's, or derived from q if it has none.
     pub qd: DMatrix<f64>,
-    /// The torque the controller applied, N·m (N).
+    /// The torque the controller applied, N·m (N); for a reference output, the reference it
+    /// sent, rad (m).
     pub tau: DMatrix<f64>,
     /// Whether q̇ was derived from q (the log had no `dq` columns).
     pub qd_derived: bool,
@@ -54,13 +56,30 @@ fn push_row(out: &mut String, t: f64, values: impl Iterator<Item = f64>) {
     out.push('\n');
 }
 
+/// The name of the columns of what the controller sent: `tau`, or `qref` for a reference.
+fn sent(output: LearningOutput) -> &'static str {
+    match output {
+        LearningOutput::Torque => "tau",
+        LearningOutput::Reference => "qref",
+    }
+}
+
+/// The name of the columns of a learned signal: `dhat`, or `delta_q` for a reference's
+/// correction.
+fn learned(output: LearningOutput) -> &'static str {
+    match output {
+        LearningOutput::Torque => "dhat",
+        LearningOutput::Reference => "delta_q",
+    }
+}
+
 /// The columns of a log of `n` joints, with or without `dq`.
-fn log_columns(n: usize, with_dq: bool) -> Vec<String> {
+fn log_columns(n: usize, with_dq: bool, output: LearningOutput) -> Vec<String> {
     let mut c = vec!["t".to_string()];
     let prefixes: &[&str] = if with_dq {
-        &["q", "dq", "tau"]
+        &["q", "dq", sent(output)]
     } else {
-        &["q", "tau"]
+        &["q", sent(output)]
     };
     for p in prefixes {
         c.extend((1..=n).map(|j| format!("{p}{j}")));
@@ -68,34 +87,53 @@ fn log_columns(n: usize, with_dq: bool) -> Vec<String> {
     c
 }
 
-/// Writes `trace` as a trial log at `path` (through a temporary file).
+/// Writes `trace` as a trial log at `path` (through a temporary file): with the torque the
+/// controller applied, or for a reference `output` the reference it sent (q_d + Δq).
 ///
 /// # Errors
 /// The file cannot be written.
-pub fn write_trial_log(path: &Path, trace: &Trace) -> Result<(), OutputError> {
+pub fn write_trial_log(
+    path: &Path,
+    trace: &Trace,
+    output: LearningOutput,
+) -> Result<(), OutputError> {
     let n = trace.joints();
-    let mut out = format!("{LOG_FORMAT_LINE}\n{}\n", log_columns(n, true).join(","));
+    let mut out = format!(
+        "{LOG_FORMAT_LINE}\n{}\n",
+        log_columns(n, true, output).join(",")
+    );
+    let mut q_ref = vec![0.0; n];
     for i in 0..trace.len() {
-        let row = trace
-            .q
-            .get(i)
-            .iter()
-            .chain(trace.qd.get(i))
-            .chain(trace.tau.get(i))
-            .copied();
-        push_row(&mut out, trace.t[i], row);
+        let sent = match output {
+            LearningOutput::Torque => trace.tau.get(i),
+            LearningOutput::Reference => {
+                let (q_d, dq) = (trace.q_desired.get(i), trace.dhat.get(i));
+                for j in 0..n {
+                    q_ref[j] = q_d[j] + dq[j];
+                }
+                &q_ref
+            }
+        };
+        let row = trace.q.get(i).iter().chain(trace.qd.get(i)).chain(sent);
+        push_row(&mut out, trace.t[i], row.copied());
     }
     write_via_temp(path, |tmp| std::fs::write(tmp, out.as_bytes()))
 }
 
-/// Writes the feed-forward `dhat` (n rows, one column per sample at `dt`) at `path`.
+/// Writes the feed-forward `dhat` (n rows, one column per sample at `dt`) at `path`: d̂, or
+/// for a reference `output` the correction Δq (`t,delta_q1..delta_qn`).
 ///
 /// # Errors
 /// The file cannot be written.
-pub fn write_feedforward(path: &Path, dt: f64, dhat: &DMatrix<f64>) -> Result<(), OutputError> {
+pub fn write_feedforward(
+    path: &Path,
+    dt: f64,
+    dhat: &DMatrix<f64>,
+    output: LearningOutput,
+) -> Result<(), OutputError> {
     let mut out = String::from("t");
     for j in 1..=dhat.nrows() {
-        let _ = write!(out, ",dhat{j}");
+        let _ = write!(out, ",{}{j}", learned(output));
     }
     out.push('\n');
     for (i, col) in dhat.column_iter().enumerate() {
@@ -187,7 +225,8 @@ fn read_text(path: &Path, samples: usize, columns: usize) -> Result<String, LogE
     })
 }
 
-/// Reads the trial log at `path` of `n` joints and `samples` samples at `dt`. Without `dq`
+/// Reads the trial log at `path` of `n` joints and `samples` samples at `dt`, its last columns
+/// what a controller of `output` sends (`tau`, or `qref`). Without `dq`
 /// columns, q̇ is derived from q: central differences (q_{i+1} − q_{i−1}) / 2dt inside,
 /// one-sided at the two ends.
 ///
@@ -199,6 +238,7 @@ pub fn read_trial_log(
     n: usize,
     dt: f64,
     samples: usize,
+    output: LearningOutput,
 ) -> Result<TrialLog, LogError> {
     let text = read_text(path, samples, 3 * n + 1)?;
     let bad = |line, what: String| LogError {
@@ -218,13 +258,13 @@ pub fn read_trial_log(
         return Err(bad(1, "no header".into()));
     };
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let with_dq = names == log_columns(n, true);
-    if !with_dq && names != log_columns(n, false) {
+    let with_dq = names == log_columns(n, true, output);
+    if !with_dq && names != log_columns(n, false, output) {
         return Err(bad(
             h + 1,
             format!(
                 "header {header:?}: expected {:?} (dq columns optional) for the scenario's {n} joints",
-                log_columns(n, true).join(",")
+                log_columns(n, true, output).join(",")
             ),
         ));
     }
@@ -256,7 +296,8 @@ fn derived_velocity(q: &DMatrix<f64>, dt: f64) -> DMatrix<f64> {
     })
 }
 
-/// Reads the feed-forward at `path`: `t,dhat1..dhatn`, `samples` rows at `dt`.
+/// Reads the feed-forward at `path`: `t,dhat1..dhatn` (`t,delta_q1..delta_qn` for a reference
+/// `output`), `samples` rows at `dt`.
 ///
 /// # Errors
 /// The file cannot be read, or is not a feed-forward of these joints and samples.
@@ -265,11 +306,12 @@ pub fn read_feedforward(
     n: usize,
     dt: f64,
     samples: usize,
+    output: LearningOutput,
 ) -> Result<DMatrix<f64>, LogError> {
     let text = read_text(path, samples, n + 1)?;
     let mut expected = String::from("t");
     for j in 1..=n {
-        let _ = write!(expected, ",dhat{j}");
+        let _ = write!(expected, ",{}{j}", learned(output));
     }
     let header = text.lines().next().unwrap_or_default();
     let names: Vec<&str> = header.split(',').map(str::trim).collect();

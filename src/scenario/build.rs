@@ -4,6 +4,7 @@
 
 use super::error::InvalidValue;
 use super::laws::law_parts;
+use super::learning::LearningOutput;
 use super::nominal::{Nominal, NominalError};
 use super::per_joint::{self, PerJoint};
 use super::spec::NoiseSpec;
@@ -128,6 +129,7 @@ impl ValidScenario {
             trajectory,
             plant: PlantOptions {
                 motor_limits: self.limits.from_models,
+                servos: self.learning.output == LearningOutput::Reference,
             },
         })
     }
@@ -188,7 +190,11 @@ impl ValidScenario {
         trajectory: &Trajectory,
     ) -> Result<DobIlc, BuildError> {
         let l = &self.learning;
-        let parts = law_parts(&l.law, &self.gains, nominal.as_ref(), trajectory, self.dt)?;
+        let mut gains = self.gains.clone();
+        if l.output == LearningOutput::Reference && gains.eta.is_none() {
+            gains.eta = Some(gains.reference_eta());
+        }
+        let parts = law_parts(&l.law, &gains, nominal.as_ref(), trajectory, self.dt)?;
         let limits = self.torque_limits(nominal.as_ref())?;
         if limits.is_none() && l.anti_windup != AntiWindup::None {
             return Err(InvalidValue {
@@ -213,6 +219,10 @@ impl ValidScenario {
             trajectory: trajectory.clone(),
             dt: self.dt,
             limits: limits.map(|limits| (limits, l.anti_windup)),
+        })
+        .map(|c| match l.output {
+            LearningOutput::Torque => c,
+            LearningOutput::Reference => c.with_reference_output(),
         })?)
     }
 

@@ -221,6 +221,9 @@ pub struct Learning {
     pub forgetting: f64,
     /// What the update does where the controller saturated its torque (needs torque limits).
     pub anti_windup: AntiWindup,
+    /// What the controller sends and learns: a torque (law (16) with d̂), or a reference for
+    /// the plant's own position servos (q_d + Δq, Δq learned).
+    pub output: LearningOutput,
 }
 
 impl Default for Learning {
@@ -231,6 +234,30 @@ impl Default for Learning {
             qfilter_hz: None,
             forgetting: 0.0,
             anti_windup: AntiWindup::None,
+            output: LearningOutput::Torque,
+        }
+    }
+}
+
+/// What the controller sends the plant and learns (`learning.output`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum LearningOutput {
+    /// Law (16)'s torque with the learned feed-forward d̂.
+    #[default]
+    Torque,
+    /// A position reference q_ref = q_d + Δq for the arm's own servos to track, left on as
+    /// published; the law learns Δq (rad) from the errors as it would d̂.
+    Reference,
+}
+
+impl LearningOutput {
+    /// As a file names it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LearningOutput::Torque => "torque",
+            LearningOutput::Reference => "reference",
         }
     }
 }
@@ -263,6 +290,10 @@ struct LearningFile {
     forgetting: f64,
     /// What the update does where the controller saturated its torque (needs torque limits).
     anti_windup: AntiWindup,
+    /// What the controller sends the plant and learns: `torque` (law (16) with d̂), or
+    /// `reference`, a position reference q_d + Δq for the arm's own servos, Δq learned by the
+    /// law (`paper`, `arimoto` or `feedback_only`).
+    output: LearningOutput,
 }
 
 /// The schema of [`Learning::try_from`]'s rule: a `gamma` (not `null`) only beside
@@ -300,6 +331,7 @@ impl From<Learning> for LearningFile {
             qfilter_hz: l.qfilter_hz,
             forgetting: l.forgetting,
             anti_windup: l.anti_windup,
+            output: l.output,
         }
     }
 }
@@ -331,6 +363,7 @@ impl TryFrom<LearningFile> for Learning {
             qfilter_hz: f.qfilter_hz,
             forgetting: f.forgetting,
             anti_windup: f.anti_windup,
+            output: f.output,
         })
     }
 }

@@ -28,7 +28,7 @@ pub use crate::control::AntiWindup;
 pub use build::{BuildError, RunPlan};
 pub use error::InvalidValue;
 pub use file::{ScenarioError, MAX_SCENARIO_BYTES, SUMMARY_KEYS};
-pub use learning::{Law, LawName, Learning, NormOptimalSpec};
+pub use learning::{Law, LawName, Learning, LearningOutput, NormOptimalSpec};
 pub use nominal::{Nominal, NominalError};
 pub use per_joint::PerJoint;
 pub use schema::schema;

@@ -127,7 +127,7 @@ pub struct GainsSpec {
     pub sigma: PerJoint,
     /// η of law (17), N·m·s/rad; `null`: the paper's 3 on a two-joint arm, and on any other the
     /// largest η whose predicted run falls at every iteration, halved
-    /// (`analysis::arm_defaults`).
+    /// (`analysis::arm_defaults`); with `learning.output: "reference"`, 0.5/σ s.
     pub eta: Option<PerJoint>,
 }
 
@@ -161,6 +161,16 @@ impl GainsSpec {
     /// defaults fill it in before a run of an arm of other than two joints).
     pub fn eta(&self) -> &PerJoint {
         self.eta.as_ref().unwrap_or(&PAPER_ETA)
+    }
+
+    /// η of a controller whose output is a position reference (`learning.output:
+    /// "reference"`) where the scenario gives none: 0.5/σ_j, s. Then ησ = 0.5, and each trial
+    /// takes half the error where the servos track their reference (Δq ← Δq + η(ė + σe)).
+    pub fn reference_eta(&self) -> PerJoint {
+        match &self.sigma {
+            PerJoint::One(s) => PerJoint::One(0.5 / s),
+            PerJoint::Each(v) => PerJoint::Each(v.iter().map(|s| 0.5 / s).collect()),
+        }
     }
 }
 

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::error::{check, InvalidValue};
-use super::learning::{Law, NormOptimalSpec};
+use super::learning::{Law, LearningOutput, NormOptimalSpec};
 use super::spec::{Scenario, MAX_ITERATIONS, MAX_SAMPLES};
 
 /// A scenario whose every value has been checked ([`Scenario::validate`]): the only kind the
@@ -328,6 +328,44 @@ impl Scenario {
         }
         if let Law::NormOptimal(spec) = &l.law {
             self.validate_norm_optimal(spec)?;
+        }
+        if l.output == LearningOutput::Reference {
+            self.validate_reference_output()?;
+        }
+        Ok(())
+    }
+
+    /// What a controller that sends a position reference does not combine with: a law that
+    /// learns a torque through the nominal model, or torque limits and what learning does at
+    /// them (the servos' forces are the plant's).
+    fn validate_reference_output(&self) -> Result<(), InvalidValue> {
+        let l = &self.learning;
+        let why = "with \"output\": \"reference\" (the servos track q_d + Δq; the law learns Δq \
+                   from the errors alone)";
+        let refuse = |key: &str, value: String, expected: &str| InvalidValue {
+            key: key.into(),
+            value,
+            expected: format!("{expected} {why}"),
+        };
+        match l.law {
+            Law::Paper | Law::Arimoto | Law::FeedbackOnly => {}
+            _ => {
+                return Err(refuse(
+                    "learning.law",
+                    l.law.name().as_str().into(),
+                    "paper, arimoto or feedback_only",
+                ))
+            }
+        }
+        if l.anti_windup != crate::control::AntiWindup::None {
+            return Err(refuse(
+                "learning.anti_windup",
+                l.anti_windup.as_str().into(),
+                "\"none\"",
+            ));
+        }
+        if self.limits.tau_max.is_some() {
+            return Err(refuse("limits.tau_max", "a torque".into(), "null"));
         }
         Ok(())
     }

@@ -300,9 +300,15 @@ pub fn run(
         ..
     } = plan;
     let mut plant = arm.plant(options)?;
-    let mut warnings = limit_warnings(arm.info(), options.motor_limits, controller.torque_limits());
+    let mut warnings = limit_warnings(
+        arm.info(),
+        options.motor_limits && !options.servos,
+        controller.torque_limits(),
+    );
     let mut checker = match (check, arm.inverse_dynamics()) {
+        // A controller of reference output learns Δq, which is no torque to check.
         (DhatCheck::Off, _) => None,
+        _ if options.servos => None,
         (_, Ok(inverse)) => Some(MissingTorque::new(inverse, nominal)),
         (_, Err(e)) => {
             warnings.push(RunWarning::NoDhatCheck {

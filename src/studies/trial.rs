@@ -250,6 +250,37 @@ impl Gate {
     }
 }
 
+impl Gate {
+    /// The verdict on the next reference `q_ref` (n rows, one column per sample) a controller
+    /// of reference output is to send: each joint's reference stays inside its range on `arm`.
+    pub fn of_reference(q_ref: &DMatrix<f64>, arm: &ArmInfo) -> Gate {
+        let mut refusals = Vec::new();
+        for (j, joint) in arm.joints.iter().enumerate() {
+            let Some([lo, hi]) = joint.range else {
+                continue;
+            };
+            let row = q_ref.row(j);
+            let (min, max) = (row.min(), row.max());
+            let (at, limit, excess) = if max - hi >= lo - min {
+                (max, hi, max - hi)
+            } else {
+                (min, lo, lo - min)
+            };
+            if excess > 0.0 {
+                refusals.push(format!(
+                    "joint {}: the next reference reaches {} rad, beyond its range's {} rad by {} \
+                     rad",
+                    j + 1,
+                    crate::format::fixed(at, 6),
+                    crate::format::number(limit),
+                    crate::format::fixed(excess, 6)
+                ));
+            }
+        }
+        Gate { refusals }
+    }
+}
+
 /// One learning step of `scenario`'s law on the arm `arm`: the logged trial's q and q̇ (n rows,
 /// one column per sample) replayed through the controller that ran with `previous` (`None`:
 /// d̂ = 0 and the law as new, the first trial), then the law's update. A pure function of its
@@ -301,14 +332,27 @@ pub fn learn(
     let ran_with = controller.estimate().clone();
     let learned = controller.end_iteration()?;
     let dhat = controller.estimate().clone();
-    let predicted = match predict_next_trial(scenario, arm, q, qd, &ran_with, &dhat) {
-        Ok(p) => Predicted::Trial(p),
-        Err(e) => Predicted::Unpredictable {
-            reason: e.to_string(),
-        },
-    };
     let limits = controller.torque_limits().map(|l| l.ranges());
-    let gate = Gate::of(&predicted, limits.as_deref(), trial.rms_error);
+    let (predicted, gate) = if controller.outputs_reference() {
+        let q_ref = DMatrix::from_fn(n, samples, |j, i| {
+            plan.trajectory.at(i as f64 * scenario.dt).q[j] + dhat[(j, i)]
+        });
+        let reason = "learning.output \"reference\": the servos are not in the nominal model, so \
+                      the next trial is not predicted";
+        let predicted = Predicted::Unpredictable {
+            reason: reason.into(),
+        };
+        (predicted, Gate::of_reference(&q_ref, arm))
+    } else {
+        let predicted = match predict_next_trial(scenario, arm, q, qd, &ran_with, &dhat) {
+            Ok(p) => Predicted::Trial(p),
+            Err(e) => Predicted::Unpredictable {
+                reason: e.to_string(),
+            },
+        };
+        let gate = Gate::of(&predicted, limits.as_deref(), trial.rms_error);
+        (predicted, gate)
+    };
     Ok(Step {
         dhat,
         trial,

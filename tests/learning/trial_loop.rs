@@ -31,17 +31,17 @@ fn through_files_on(
     dir: &Path,
     trials: usize,
 ) -> Vec<mj_ilc::experiment::IterationStats> {
-    let (n, samples) = (arm.info().dof(), s.steps() + 1);
+    let (n, samples, output) = (arm.info().dof(), s.steps() + 1, s.learning.output);
     let mut previous: Option<(std::path::PathBuf, Option<serde_json::Value>)> = None;
     let mut out = Vec::new();
     for k in 1..=trials {
         let dhat = previous
             .as_ref()
-            .map(|(p, _)| read_feedforward(p, n, s.dt, samples).unwrap());
+            .map(|(p, _)| read_feedforward(p, n, s.dt, samples, output).unwrap());
         let played = trial::play(s, arm, dhat.as_ref().map(|d| (d, "d̂"))).unwrap();
         let log = dir.join(format!("trial_{k}.csv"));
-        write_trial_log(&log, &played.trace).unwrap();
-        let read = read_trial_log(&log, n, s.dt, samples).unwrap();
+        write_trial_log(&log, &played.trace, output).unwrap();
+        let read = read_trial_log(&log, n, s.dt, samples, output).unwrap();
         let carried = previous.as_ref().and_then(|(_, c)| c.as_ref());
         let step = trial::learn(
             s,
@@ -62,7 +62,7 @@ fn through_files_on(
             "k = {k}"
         );
         let next = dir.join(format!("dhat_{}.csv", k + 1));
-        write_feedforward(&next, s.dt, &step.dhat).unwrap();
+        write_feedforward(&next, s.dt, &step.dhat, output).unwrap();
         let carried = step.carried.map(|c| {
             let file = dir.join(format!("carried_{}.json", k + 1));
             std::fs::write(&file, serde_json::to_string(&c).unwrap()).unwrap();
@@ -400,4 +400,105 @@ fn a_carrying_law_without_its_account_is_refused_naming_it() {
         stderr(&o)
     );
     assert!(!d.join("d3.csv").exists() && !d.join("d3.json").exists());
+}
+
+/// The iiwa 14 with its position servos as published (`models/arms/iiwa14_servo.xml`), with
+/// `learning.output: "reference"` and the defaults `mj_ilc --model` decides for it (η = 0.5/σ).
+fn servo_arm_scenario() -> (ValidScenario, mj_ilc::plant::MujocoArm) {
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/arms/iiwa14_servo.xml");
+    let mut s = Scenario::default();
+    s.plant.model = Some(model.clone());
+    s.learning.output = mj_ilc::scenario::LearningOutput::Reference;
+    let arm = mj_ilc::plant::load_arm(Some(&model), s.dt).unwrap();
+    use mj_ilc::plant::PlantFactory;
+    let (s, _) = mj_ilc::analysis::arm_defaults::fill(&s, arm.info(), false).unwrap();
+    (s.validate().unwrap(), arm)
+}
+
+/// A servo arm that takes only positions: the controller sends q_d + Δq to its servos and learns
+/// Δq from each trial's errors. The servos alone (feedback_only: Δq = 0) leave the error of k = 1
+/// at every iteration (their PD law has no gravity term); learning takes it from 2.18e-2 rad to
+/// 2.01e-4 at k = 20 (measured), the bound k = 20 ≤ 0.3 × k = 1 with a margin of 30.
+/// Through files, 20 trials and learning steps are the in-process run to the bit.
+#[test]
+fn reference_output_learning_converges_on_a_servo_arm_through_files_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let (s, arm) = servo_arm_scenario();
+    let run = in_process_on(&s, &arm, 20);
+    assert!(
+        run[19].rms_error <= 0.3 * run[0].rms_error,
+        "k = 1 {:e}, k = 20 {:e}",
+        run[0].rms_error,
+        run[19].rms_error
+    );
+    let servos_alone = s.with(|s| s.learning.law = Law::FeedbackOnly).unwrap();
+    let alone = in_process_on(&servos_alone, &arm, 3);
+    assert_eq!(alone[2].rms_error, run[0].rms_error);
+    assert_eq!(alone[0].rms_error, run[0].rms_error);
+    same(&through_files_on(&s, &arm, dir.path(), 20), &run);
+    // The log holds the reference the controller sent, q_d + Δq.
+    let log = std::fs::read_to_string(dir.path().join("trial_1.csv")).unwrap();
+    assert!(
+        log.lines().nth(1).unwrap().ends_with(",qref6,qref7"),
+        "{log:.200}"
+    );
+}
+
+/// The gate of a reference step: a reference beyond a joint's range is refused with exit 4,
+/// naming the joint, the range and the excess, and nothing is written (η × 100 here). An arm
+/// without servos, a law that learns through the nominal model, or a study of the torque loop
+/// is refused with exit 2.
+#[test]
+fn reference_steps_beyond_a_joints_range_are_refused_and_so_are_arms_without_servos() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (s, _) = servo_arm_scenario();
+    std::fs::write(d.join("s.json"), serde_json::to_string(&*s).unwrap()).unwrap();
+    let config = ["--config", "s.json", "--duration", "1"];
+    let o = mj_ilc(d, &[&["trial", "--log-out", "t.csv"][..], &config].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    // η × 100 of the default 0.5/σ, σ = 120 /s.
+    let eta = format!("{}", 100.0 * 0.5 / 120.0);
+    let learn = ["learn", "--log", "t.csv", "--out", "d.csv", "--eta", &eta];
+    let o = mj_ilc(d, &[&learn[..], &config].concat());
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("joint 2: the next reference reaches")
+            && stderr(&o).contains("beyond its range's -2.0944 rad by"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!d.join("d.csv").exists() && !d.join("d.json").exists());
+    let o = mj_ilc(d, &["--learning-output", "reference", "--iterations", "1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("needs one position servo"),
+        "{}",
+        stderr(&o)
+    );
+    let o = mj_ilc(
+        d,
+        &[
+            &["--law", "inverse_model", "--iterations", "1"][..],
+            &config,
+        ]
+        .concat(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("paper, arimoto or feedback_only"),
+        "{}",
+        stderr(&o)
+    );
+    // The studies of the torque loop refuse it.
+    for study in ["compare", "lifted", "eta-limit", "robustness"] {
+        let o = mj_ilc(d, &[study, "--learning-output", "reference", "--out", "x"]);
+        assert_eq!(o.status.code(), Some(2), "{study}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("studies the torque loop"),
+            "{study}: {}",
+            stderr(&o)
+        );
+    }
+    assert!(!d.join("x").exists());
 }

@@ -59,6 +59,7 @@ pub struct ConditionsArgs {
 
 pub fn conditions(args: &ConditionsArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, None)?;
+    crate::defaults::torque_loop_only(&scenario, "conditions")?;
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
     let defaults = Options::default();
     let options = Options {

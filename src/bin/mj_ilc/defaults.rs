@@ -42,3 +42,15 @@ pub fn with_defaults(
     }
     validated(args, filled)
 }
+
+/// Refuses a scenario whose controller sends a position reference to `mj_ilc command`, a study
+/// of law (16)'s torque loop (its theory, its lifted system, its torque laws or torque plants).
+pub fn torque_loop_only(scenario: &ValidScenario, command: &str) -> Result<(), Failure> {
+    if scenario.learning.output == mj_ilc::scenario::LearningOutput::Torque {
+        return Ok(());
+    }
+    Err(Failure::input(format!(
+        "mj_ilc {command} studies the torque loop of law (16); learning.output \"reference\" \
+         runs in the main job, a sweep, `trial` and `learn`"
+    )))
+}

@@ -114,6 +114,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), Failure> {
         args.model.as_deref(),
         DEFAULT_COMPARE_ITERATIONS,
     )?;
+    crate::defaults::torque_loop_only(&base, "compare")?;
     let (base, loaded) = crate::defaults::plant_and_defaults(&args.scenario, base)?;
     let (plant_name, arm) = plant_arm(args.plant.as_deref(), &base, loaded)?;
     let set = result_set(&args.output.out)?;
@@ -184,6 +185,7 @@ pub fn eta_limit(args: &EtaLimitArgs) -> Result<(), Failure> {
         )),
         other => Failure::input(other),
     })?;
+    crate::defaults::torque_loop_only(&base, "eta-limit")?;
     let (base, arm) = crate::defaults::plant_and_defaults(&args.scenario, base)?;
     let set = result_set(&args.out)?;
     let limits = search

@@ -82,6 +82,7 @@ pub fn lifted(args: &LiftedArgs) -> Result<(), Failure> {
         &args.scenario,
         with_flags(&args.scenario, args.model.as_deref())?,
     )?;
+    crate::defaults::torque_loop_only(&scenario, "lifted")?;
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
     let options = Options {
         predict: mj_ilc::analysis::lifted::Options {

@@ -34,6 +34,7 @@ mod sweep;
 mod sweep_merge;
 mod sweep_share;
 mod trial;
+mod trial_account;
 
 pub use failure::Failure;
 pub use scenario_args::{

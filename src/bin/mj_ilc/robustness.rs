@@ -40,6 +40,7 @@ enum DisturbanceCases {
 
 pub fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
     let base = build_scenario(&args.scenario, None)?;
+    crate::defaults::torque_loop_only(&base, "robustness")?;
     let (base, own) = crate::defaults::plant_and_defaults(&args.scenario, base)?;
     // The built-in plants are two-link arms, for the two-link scenario.
     let cases = if !args.plants.is_empty() {

@@ -117,14 +117,18 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         files = files.with_video(Arc::clone(&arm), MotionOptions::default());
     }
     let progress = Progress::new(scenario.iterations, "iteration");
-    if let Some(joints) = report::joints_table(arm.info()) {
+    let torques = scenario.learning.output == mj_ilc::scenario::LearningOutput::Torque;
+    if let Some(joints) = report::joints_table(arm.info(), !torques) {
         outln!("{joints}");
     }
-    outln!("{}", report::table_header(arm.info().dof(), limited));
+    outln!(
+        "{}",
+        report::table_header(arm.info().dof(), limited, torques)
+    );
     let n = scenario.iterations;
     let result = checked_run::run(plan, arm.as_ref(), args.dhat_check, &mut |stats, trace| {
         if prints_row(stats.k, n, args.print_every) || stats.diverged {
-            progress.println(&report::table_row(stats, limited));
+            progress.println(&report::table_row(stats, limited, torques));
         }
         progress.set(stats.k, format!("RMS {:.3e} rad", stats.rms_error));
         files.observe(stats, trace);

@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use mj_ilc::scenario::{AntiWindup, Law, LawName, PerJoint, Scenario, ValidScenario};
+use mj_ilc::scenario::{
+    AntiWindup, Law, LawName, LearningOutput, PerJoint, Scenario, ValidScenario,
+};
 
 pub use crate::flag_values::{positive_count, positive_number};
 use crate::Failure;
@@ -81,6 +83,11 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "HOW", value_enum)]
     anti_windup: Option<AntiWindup>,
 
+    /// What the controller sends and learns: torque (law (16) with d̂), or reference (q_d + Δq
+    /// for the arm's own position servos, Δq learned) [default: torque]
+    #[arg(long, value_name = "WHAT", value_enum)]
+    learning_output: Option<LearningOutput>,
+
     /// Drive a plant served by another process instead of a model file: unix:PATH or
     /// tcp:HOST:PORT, protocol 1 (docs/reference/socket-protocol.md); needs --nominal
     #[arg(long, value_name = "ADDRESS")]
@@ -152,6 +159,7 @@ pub fn with_flags(args: &ScenarioArgs, model: Option<&Path>) -> Result<Scenario,
     }
     l.lead_samples = args.lead_samples.unwrap_or(l.lead_samples);
     l.anti_windup = args.anti_windup.unwrap_or(l.anti_windup);
+    l.output = args.learning_output.unwrap_or(l.output);
     l.qfilter_hz = if args.no_qfilter {
         None
     } else {
@@ -208,6 +216,9 @@ pub fn validated(args: &ScenarioArgs, s: Scenario) -> Result<ValidScenario, Fail
             "learning.gamma" if args.gamma.is_some() => Some("--gamma".to_string()),
             "learning.anti_windup" if args.anti_windup.is_some() => {
                 Some("--anti-windup".to_string())
+            }
+            "learning.law" if args.learning_output.is_some() && args.law.is_some() => {
+                Some("--law".to_string())
             }
             "limits.tau_max" if args.tau_max.is_some() => Some("--tau-max".to_string()),
             "plant.timeout" if args.plant_timeout.is_some() => Some("--plant-timeout".to_string()),

@@ -4,11 +4,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde::Serialize;
 
 use mj_ilc::report::trial_log::{self, LogError};
 use mj_ilc::studies::trial::{self, TrialError};
 
+use crate::trial_account::{carry_failure, Account, GateAccount};
 use crate::{build_scenario, Failure, ScenarioArgs};
 
 #[derive(Debug, Args)]
@@ -53,23 +53,6 @@ fn failure(e: TrialError) -> Failure {
     Failure::run(e)
 }
 
-/// A learning step's failure; one that misses what the law carried names the account it read.
-fn carry_failure(
-    e: TrialError,
-    previous: Option<&std::path::Path>,
-    account: Option<&trial_log::StepAccount>,
-) -> Failure {
-    let (TrialError::CarryMissing { .. }, Some(previous)) = (&e, previous) else {
-        return failure(e);
-    };
-    let json = previous.with_extension("json");
-    let why = match account {
-        None => "not found".to_string(),
-        Some(a) => format!("written by learning.law {}", a.law),
-    };
-    Failure::input(format!("{e} ({}: {why})", json.display()))
-}
-
 fn log_failure(e: LogError) -> Failure {
     Failure::input(e)
 }
@@ -78,11 +61,15 @@ fn log_failure(e: LogError) -> Failure {
 pub fn trial(args: &TrialArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, None)?;
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
-    let (n, samples) = (arm.info().dof(), scenario.steps() + 1);
+    let (n, samples, output) = (
+        arm.info().dof(),
+        scenario.steps() + 1,
+        scenario.learning.output,
+    );
     let dhat = match &args.dhat {
-        Some(p) => {
-            Some(trial_log::read_feedforward(p, n, scenario.dt, samples).map_err(log_failure)?)
-        }
+        Some(p) => Some(
+            trial_log::read_feedforward(p, n, scenario.dt, samples, output).map_err(log_failure)?,
+        ),
         None => None,
     };
     let label = args
@@ -105,7 +92,7 @@ pub fn trial(args: &TrialArgs) -> Result<(), Failure> {
             ),
         });
     }
-    trial_log::write_trial_log(&args.log_out, &played.trace).map_err(Failure::output)?;
+    trial_log::write_trial_log(&args.log_out, &played.trace, output).map_err(Failure::output)?;
     outln!(
         "trial: RMS error {:.5e} rad; wrote {} ({samples} samples)",
         played.stats.rms_error,
@@ -114,50 +101,17 @@ pub fn trial(args: &TrialArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// What `learn` writes beside the feed-forward.
-#[derive(Serialize)]
-struct Account<'a> {
-    format: u32,
-    law: &'static str,
-    log: &'a std::path::Path,
-    previous: Option<&'a std::path::Path>,
-    joints: usize,
-    samples: usize,
-    dt: f64,
-    /// The logged trial's RMS error, rad, from the q the controller saw.
-    trial_rms_error: f64,
-    /// Whether q̇ was derived from q (the log had no dq columns).
-    dq_derived: bool,
-    /// The next trial predicted along this one; `null` if it could not be.
-    predicted: Option<&'a mj_ilc::analysis::lifted::NextTrial>,
-    /// The controller's torque limits [lower, upper] per joint, N·m; `null`: unlimited.
-    limits: Option<&'a [[f64; 2]]>,
-    gate: GateAccount<'a>,
-    /// A change the law made to itself with this step.
-    notice: Option<&'a str>,
-    scenario: &'a mj_ilc::scenario::Scenario,
-    /// What the law carries to the next step (read back from here by it); `null` for a law
-    /// that carries nothing.
-    carried: Option<&'a serde_json::Value>,
-}
-
-/// The gate's verdict as the account writes it.
-#[derive(Serialize)]
-struct GateAccount<'a> {
-    passed: bool,
-    refusals: &'a [String],
-    /// Written although the gate refused it (`--force`).
-    forced: bool,
-}
-
 /// `mj_ilc learn`: one learning step from a trial's log.
 pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, None)?;
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
     let (n, samples, dt) = (arm.info().dof(), scenario.steps() + 1, scenario.dt);
-    let log = trial_log::read_trial_log(&args.log, n, dt, samples).map_err(log_failure)?;
+    let output = scenario.learning.output;
+    let log = trial_log::read_trial_log(&args.log, n, dt, samples, output).map_err(log_failure)?;
     let previous = match &args.previous {
-        Some(p) => Some(trial_log::read_feedforward(p, n, dt, samples).map_err(log_failure)?),
+        Some(p) => {
+            Some(trial_log::read_feedforward(p, n, dt, samples, output).map_err(log_failure)?)
+        }
         None => None,
     };
     let label = args
@@ -226,7 +180,7 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
         carried: step.carried.as_ref(),
     };
     let json = args.out.with_extension("json");
-    trial_log::write_feedforward(&args.out, dt, &step.dhat).map_err(Failure::output)?;
+    trial_log::write_feedforward(&args.out, dt, &step.dhat, output).map_err(Failure::output)?;
     mj_ilc::report::write_json(&json, &account).map_err(Failure::output)?;
     let predicted = match &step.predicted {
         trial::Predicted::Trial(p) => format!("{:.5e} rad predicted next", p.rms_error),
