@@ -2,12 +2,14 @@
 //! URDF file, stepped by this tool's own MuJoCo plant, one thread per connection.
 //!
 //! ```text
-//! cargo run --release --example socket_plant -- MODEL ADDRESS [--joints A,B,..] [--no-motor-limits]
+//! cargo run --release --example socket_plant -- MODEL ADDRESS [--joints A,B,..] [--no-motor-limits] [--servos]
 //! mj_ilc --plant-socket ADDRESS --nominal MODEL     # in another shell
 //! ```
 //!
-//! ADDRESS is `unix:PATH` or `tcp:HOST:PORT` (port 0: any free one). It prints `listening on
-//! ADDRESS` once it accepts connections, then serves until it is killed.
+//! ADDRESS is `unix:PATH` or `tcp:HOST:PORT` (port 0: any free one). With `--servos` the arm's own
+//! position servos stay on and its steps take `q_ref` (a controller of `learning.output:
+//! "reference"`); without, they take `tau`. It prints `listening on ADDRESS` once it accepts
+//! connections, then serves until it is killed.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -37,7 +39,8 @@ fn main() -> ExitCode {
 }
 
 fn run() -> Result<(), Error> {
-    let usage = "usage: socket_plant MODEL ADDRESS [--joints A,B,..] [--no-motor-limits]";
+    let usage =
+        "usage: socket_plant MODEL ADDRESS [--joints A,B,..] [--no-motor-limits] [--servos]";
     let mut args = std::env::args().skip(1);
     let (Some(model), Some(address)) = (args.next(), args.next()) else {
         return Err(usage.into());
@@ -55,11 +58,12 @@ fn run() -> Result<(), Error> {
                 served.joints = Some(names.split(',').map(str::to_string).collect());
             }
             "--no-motor-limits" => served.options.motor_limits = false,
+            "--servos" => served.options.servos = true,
             _ => return Err(format!("{flag}: unknown; {usage}").into()),
         }
     }
     // Loaded once before listening, so that a model that cannot be served is refused at once.
-    load_arm_chain(Some(&served.model), served.joints.as_deref(), 1e-3)?;
+    load_arm_chain(Some(&served.model), served.joints.as_deref(), 1e-3)?.plant(served.options)?;
     let listener = Listener::bind(&address)?;
     println!("listening on {}", listener.address()?);
     std::io::stdout().flush()?;

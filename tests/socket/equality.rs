@@ -88,7 +88,7 @@ fn the_python_server_on_pip_mujoco_agrees_to_1e_6_per_iteration() {
     };
     let dir = tempfile::tempdir().unwrap();
     let address = format!("unix:{}", dir.path().join("py.sock").display());
-    let server = python_server(&python, &repo("models/two_link.xml"), &address);
+    let server = python_server(&python, &repo("models/two_link.xml"), &address, &[]);
     let s = over_socket(&server.address, 5);
     let (socket, _) = run(&s);
     let (local, _) = run(&in_process(&s));
@@ -109,5 +109,76 @@ fn the_python_server_on_pip_mujoco_agrees_to_1e_6_per_iteration() {
             let rel = (a.max_abs_torque[j] / b.max_abs_torque[j] - 1.0).abs();
             assert!(rel < 1e-6, "k = {} joint {}: max|τ| {rel:e}", a.k, j + 1);
         }
+    }
+}
+
+/// `iterations` of reference output on the iiwa 14 servo arm at `socket` (the controller sends
+/// q_ref; the server's servos track it), and the same with the file as an in-process plant.
+/// The socket scenario comes back too.
+fn servo_runs(
+    socket: &str,
+    iterations: usize,
+) -> (Vec<IterationStats>, Vec<IterationStats>, ValidScenario) {
+    let model = repo("models/arms/iiwa14_servo.xml");
+    let mut s = Scenario {
+        iterations,
+        ..Scenario::default()
+    };
+    s.plant.socket = Some(socket.parse().unwrap());
+    s.nominal.model = Some(model.clone());
+    s.learning.output = mj_ilc::scenario::LearningOutput::Reference;
+    let arm = mj_ilc::plant::load_arm(Some(&model), s.dt).unwrap();
+    use mj_ilc::plant::PlantFactory;
+    let (s, _) = mj_ilc::analysis::arm_defaults::fill(&s, arm.info(), false).unwrap();
+    let s = s.validate().unwrap();
+    let local = s
+        .with(|s| {
+            s.plant.socket = None;
+            s.plant.model = Some(model.clone());
+        })
+        .unwrap();
+    (run(&s).0, run(&local).0, s)
+}
+
+/// A plant over the socket whose servos take `{"op":"step","q_ref":[..],"d":[..]}`: with the
+/// Rust server (`--servos`) the run is the in-process one to the bit; with the Python server on
+/// pip's MuJoCo within 1e-6 per iteration (seen 1.8e-15). A torque controller against a servo
+/// server is refused in the plant's words.
+#[test]
+fn a_servo_arm_over_the_socket_tracks_references_as_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = repo("models/arms/iiwa14_servo.xml");
+    let address = format!("unix:{}", dir.path().join("servo.sock").display());
+    let server = rust_server(&model, &address, &["--servos"]);
+    let (socket, local, s) = servo_runs(&server.address, 3);
+    assert_eq!(socket, local);
+    assert!(
+        socket[2].rms_error < 0.5 * socket[0].rms_error,
+        "{socket:?}"
+    );
+    let torque = s
+        .with(|s| s.learning.output = mj_ilc::scenario::LearningOutput::Torque)
+        .unwrap();
+    let arm = torque.load_plant().unwrap();
+    let e = checked_run::run_outcome(&torque, arm.as_ref(), &mut |_, _| {}).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("servos track references: a step gives \"q_ref\""),
+        "{e}"
+    );
+    let Some(python) = python_with_mujoco() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI: no Python with mujoco"
+        );
+        eprintln!("NOT RUN (Python part): no Python with pip's mujoco");
+        return;
+    };
+    let address = format!("unix:{}", dir.path().join("py.sock").display());
+    let server = python_server(&python, &model, &address, &["--servos"]);
+    let (socket, local, _) = servo_runs(&server.address, 3);
+    for (a, b) in socket.iter().zip(&local) {
+        let rel = (a.rms_error / b.rms_error - 1.0).abs();
+        assert!(rel < 1e-6, "k = {}: {rel:e}", a.k);
     }
 }

@@ -88,12 +88,13 @@ pub fn python_with_mujoco() -> Option<PathBuf> {
     ok.then_some(python)
 }
 
-/// The Python reference server on `python`, serving `model` at `address`.
-pub fn python_server(python: &Path, model: &Path, address: &str) -> Server {
+/// The Python reference server on `python`, serving `model` at `address`, with `extra` flags.
+pub fn python_server(python: &Path, model: &Path, address: &str, extra: &[&str]) -> Server {
     let mut c = Command::new(python);
     c.arg(repo("examples/socket_plant.py"))
         .arg(model)
-        .arg(address);
+        .arg(address)
+        .args(extra);
     start(c)
 }
 

@@ -232,8 +232,19 @@ impl Plant for SocketPlant {
     }
 
     fn step(&mut self, tau: &[f64], d: &[f64]) -> Result<(), StepError> {
+        self.step_with(("tau", tau), d)
+    }
+
+    fn step_reference(&mut self, q_ref: &[f64], d: &[f64]) -> Result<(), StepError> {
+        self.step_with(("q_ref", q_ref), d)
+    }
+}
+
+impl SocketPlant {
+    /// One step with the controller's output (`tau` or `q_ref`) and the disturbance `d`.
+    fn step_with(&mut self, output: (&str, &[f64]), d: &[f64]) -> Result<(), StepError> {
         self.step += 1;
-        wire::two_vectors(&mut self.out, "step", ("tau", tau), ("d", d));
+        wire::two_vectors(&mut self.out, "step", output, ("d", d));
         self.state_exchange(Exchange::Step {
             iteration: self.iteration,
             step: self.step,

@@ -147,9 +147,24 @@ pub fn serve(
                 let done = sized(p, [&q, &dq]).and_then(|()| Ok(p.reset(&q, &dq)?));
                 answered(p, t, done)
             }
-            (Request::Step { tau, d }, Some(p)) => {
+            (Request::Step { tau, q_ref, d }, Some(p)) => {
                 t += p.dt();
-                let done = sized(p, [&tau, &d]).and_then(|()| Ok(p.step(&tau, &d)?));
+                let done = match (tau, q_ref) {
+                    (Some(_), None) if p.takes_references() => Err(Refused::Malformed(
+                        "this plant's servos track references: a step gives \"q_ref\"".into(),
+                    )),
+                    (None, Some(_)) if !p.takes_references() => Err(Refused::Malformed(
+                        "this plant takes torques (its servos are off): a step gives \"tau\""
+                            .into(),
+                    )),
+                    (Some(tau), None) => sized(p, [&tau, &d]).and_then(|()| Ok(p.step(&tau, &d)?)),
+                    (None, Some(q_ref)) => {
+                        sized(p, [&q_ref, &d]).and_then(|()| Ok(p.step_reference(&q_ref, &d)?))
+                    }
+                    _ => Err(Refused::Malformed(
+                        "a step gives exactly one of \"tau\" and \"q_ref\"".into(),
+                    )),
+                };
                 answered(p, t, done)
             }
         };
@@ -159,7 +174,7 @@ pub fn serve(
 
 /// Why a request could not be carried out: its vectors' lengths, or the plant's step.
 enum Refused {
-    Length(String),
+    Malformed(String),
     Step(StepError),
 }
 
@@ -172,7 +187,7 @@ impl From<StepError> for Refused {
 /// Both vectors are the plant's n long.
 fn sized(plant: &dyn Plant, vectors: [&[f64]; 2]) -> Result<(), Refused> {
     match vectors.iter().find(|v| v.len() != plant.dof()) {
-        Some(v) => Err(Refused::Length(format!(
+        Some(v) => Err(Refused::Malformed(format!(
             "a vector of {} numbers; this plant has {} joints",
             v.len(),
             plant.dof()
@@ -189,7 +204,7 @@ fn answered(plant: &dyn Plant, t: f64, done: Result<(), Refused>) -> String {
             let (q, dq) = plant.state();
             serde_json::to_string(&State { t, q, dq }).unwrap_or_default()
         }
-        Err(Refused::Length(what)) => refusal(&what, false),
+        Err(Refused::Malformed(what)) => refusal(&what, false),
         Err(Refused::Step(e @ StepError::Lost(_))) => refusal(&e.to_string(), false),
         Err(Refused::Step(e)) => refusal(&e.to_string(), true),
     }

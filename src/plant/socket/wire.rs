@@ -32,10 +32,17 @@ pub enum Request {
         /// Joint velocities.
         dq: Vec<f64>,
     },
-    /// One step with `tau − d` applied at the joints (N·m, or N); answered by a [`State`].
+    /// One step with `tau − d` applied at the joints (N·m, or N), or with the arm's own servos
+    /// tracking `q_ref` and −d applied; answered by a [`State`]. Exactly one of `tau` and
+    /// `q_ref` is given.
     Step {
         /// The controller's torque.
-        tau: Vec<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tau: Option<Vec<f64>>,
+        /// The position reference for the arm's servos (rad, or m), from a controller whose
+        /// output is a reference.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        q_ref: Option<Vec<f64>>,
         /// The disturbance of Eq. (1) at this sample (felt by the arm as −d).
         d: Vec<f64>,
     },
@@ -253,11 +260,22 @@ mod tests {
         assert!(line.ends_with('\n') && !line[..line.len() - 1].contains('\n'));
         let read: Request = serde_json::from_str(line).unwrap();
         // Bit for bit: the shortest round-trip digits read back to the same f64.
-        let Request::Step { tau: t, d: dd } = read else {
+        let Request::Step {
+            tau: Some(t),
+            q_ref: None,
+            d: dd,
+        } = read
+        else {
             panic!("{read:?}")
         };
         assert!(t.iter().zip(&tau).all(|(a, b)| a.to_bits() == b.to_bits()));
         assert!(dd.iter().zip(&d).all(|(a, b)| a.to_bits() == b.to_bits()));
+        two_vectors(&mut buf, "step", ("q_ref", &tau), ("d", &d));
+        let read: Request = serde_json::from_slice(&buf).unwrap();
+        assert!(
+            matches!(&read, Request::Step { tau: None, q_ref: Some(r), .. } if r[1] == tau[1]),
+            "{read:?}"
+        );
         hello(&mut buf, 7, 0.001);
         let read: Request = serde_json::from_slice(&buf).unwrap();
         assert_eq!(
