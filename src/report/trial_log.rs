@@ -216,8 +216,11 @@ fn rows(
     Ok(out)
 }
 
+/// The file's text, if it is at most 8 times as large as `samples` rows of `columns` numbers
+/// of 40 characters: a file of a few more joints than the scenario's is read, so that its
+/// header is refused for what it is, and one of unbounded size is not.
 fn read_text(path: &Path, samples: usize, columns: usize) -> Result<String, LogError> {
-    let max = (samples as u64 + 4) * (columns as u64 + 1) * 40 + 4096;
+    let max = (samples as u64 + 4) * (columns as u64 + 1) * 40 * 8 + (1 << 20);
     crate::files::read_text_bounded(path, max, "a CSV file").map_err(|e| LogError {
         path: path.to_path_buf(),
         line: None,
