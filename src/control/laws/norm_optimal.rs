@@ -483,19 +483,24 @@ mod tests {
     use crate::control::{FeedbackForm, FeedbackGains};
     use crate::dynamics::TwoLinkArm;
 
+    /// The default weights for a two-joint arm, its switch at 1.5.
+    fn two_joint_weights() -> NormOptimalWeights {
+        NormOptimalWeights {
+            q: vec![1.0; 2],
+            r: vec![1e-16; 2],
+            s: vec![0.0; 2],
+            s_robust: vec![1e-9; 2],
+            mismatch_limit: Some(1.5),
+        }
+    }
+
     /// An update that cannot be made (here: a record whose state is not finite, so the loop
     /// cannot be linearised about it) is an error the learner and the run see, not a silent
     /// update that learns nothing.
     #[test]
     fn a_failed_update_is_an_error_not_silence() {
         let trajectory = Trajectory::new(0.01, &Trajectory::PAPER_START, &Trajectory::PAPER_TRAVEL);
-        let weights = NormOptimalWeights {
-            q: vec![1.0; 2],
-            r: vec![1e-16; 2],
-            s: vec![0.0; 2],
-            s_robust: vec![1e-9; 2],
-            mismatch_limit: Some(1.5),
-        };
+        let weights = two_joint_weights();
         let mut law = NormOptimalLaw::new(
             FeedbackLaw::new(FeedbackForm::ModelBased, FeedbackGains::paper(2)),
             &TwoLinkArm::PAPER,
@@ -524,13 +529,7 @@ mod tests {
     /// was.
     #[test]
     fn what_the_law_carries_restores_and_a_wrong_carry_is_refused() {
-        let weights = NormOptimalWeights {
-            q: vec![1.0; 2],
-            r: vec![1e-16; 2],
-            s: vec![0.0; 2],
-            s_robust: vec![1e-9; 2],
-            mismatch_limit: Some(1.5),
-        };
+        let weights = two_joint_weights();
         let feedback = FeedbackLaw::new(FeedbackForm::ModelBased, FeedbackGains::paper(2));
         let make = || {
             NormOptimalLaw::new(
