@@ -291,6 +291,22 @@ pub fn run(
     check: DhatCheck,
     on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
 ) -> Result<CheckedRun, RunError> {
+    run_announced(plan, arm, check, &mut || {}, on_iteration)
+}
+
+/// As [`run`], calling `on_ready` once the plant is made (a plant in another process has
+/// answered), before the first iteration: what a caller prints above the run's rows is then
+/// never followed by a plant that could not be made.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_announced(
+    plan: RunPlan,
+    arm: &dyn PlantFactory,
+    check: DhatCheck,
+    on_ready: &mut dyn FnMut(),
+    on_iteration: &mut dyn FnMut(&IterationStats, &Trace),
+) -> Result<CheckedRun, RunError> {
     let RunPlan {
         mut controller,
         setup,
@@ -300,6 +316,7 @@ pub fn run(
         ..
     } = plan;
     let mut plant = arm.plant(options)?;
+    on_ready();
     let mut warnings = limit_warnings(
         arm.info(),
         options.motor_limits && !options.servos,

@@ -476,6 +476,8 @@ fn reference_steps_beyond_a_joints_range_are_refused_and_so_are_arms_without_ser
         "{}",
         stderr(&o)
     );
+    // Nothing of the run's table comes before the refusal.
+    assert_eq!(super::common::stdout(&o), "");
     let o = mj_ilc(
         d,
         &[

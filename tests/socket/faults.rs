@@ -175,6 +175,8 @@ fn a_plant_of_other_joints_or_protocol_is_exit_2_at_hello() {
         );
         let o = short_run(dir.path(), &address, &[]);
         failed_without_result(&o, dir.path(), 2, &[&address, words]);
+        // Nothing of a run's table comes before a plant that never answered as one.
+        assert_eq!(stdout(&o), "", "{}", stderr(&o));
     }
 }
 

@@ -118,22 +118,26 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     let progress = Progress::new(scenario.iterations, "iteration");
     let torques = scenario.learning.output == mj_ilc::scenario::LearningOutput::Torque;
-    if let Some(joints) = report::joints_table(arm.info(), !torques) {
-        outln!("{joints}");
-    }
-    outln!(
-        "{}",
-        report::table_header(arm.info().dof(), limited, torques)
-    );
+    let mut heading = || {
+        if let Some(joints) = report::joints_table(arm.info(), !torques) {
+            outln!("{joints}");
+        }
+        outln!(
+            "{}",
+            report::table_header(arm.info().dof(), limited, torques)
+        );
+    };
     let n = scenario.iterations;
-    let result = checked_run::run(plan, arm.as_ref(), args.dhat_check, &mut |stats, trace| {
+    let mut row = |stats: &mj_ilc::experiment::IterationStats, trace: &_| {
         if prints_row(stats.k, n, args.print_every) || stats.diverged {
             progress.println(&report::table_row(stats, limited, torques));
         }
         progress.set(stats.k, format!("RMS {:.3e} rad", stats.rms_error));
         files.observe(stats, trace);
-    })
-    .map_err(Failure::run)?;
+    };
+    let result =
+        checked_run::run_announced(plan, arm.as_ref(), args.dhat_check, &mut heading, &mut row)
+            .map_err(Failure::run)?;
     progress.finish();
     for w in &result.warnings {
         errln!("warning: {w}");
