@@ -6,7 +6,7 @@ use mj_ilc::experiment::{IterationStats, Trace};
 use mj_ilc::scenario::{Scenario, ValidScenario};
 use mj_ilc::studies::checked_run;
 
-use super::servers::{python_server, python_with_mujoco, repo, rust_server};
+use super::servers::{python_for, python_server, repo, rust_server};
 
 /// The paper's scenario for `iterations` iterations on the plant at `socket`, known by the
 /// paper's MJCF arm as the nominal model.
@@ -77,13 +77,7 @@ fn the_rust_server_over_tcp_gives_the_in_process_run_to_the_bit() {
 
 #[test]
 fn the_python_server_on_pip_mujoco_agrees_to_1e_6_per_iteration() {
-    let Some(python) = python_with_mujoco() else {
-        // CI makes the venv before the tests, so there this test always runs.
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI: no Python with mujoco at target/mujoco4-venv (or $MJ_ILC_PYTHON)"
-        );
-        eprintln!("NOT RUN: no Python with pip's mujoco (target/mujoco4-venv or $MJ_ILC_PYTHON)");
+    let Some(python) = python_for("the Python server") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -166,12 +160,7 @@ fn a_servo_arm_over_the_socket_tracks_references_as_in_process() {
             .contains("servos track references: a step gives \"q_ref\""),
         "{e}"
     );
-    let Some(python) = python_with_mujoco() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI: no Python with mujoco"
-        );
-        eprintln!("NOT RUN (Python part): no Python with pip's mujoco");
+    let Some(python) = python_for("the Python server with servos") else {
         return;
     };
     let address = format!("unix:{}", dir.path().join("py.sock").display());

@@ -4,16 +4,11 @@
 use std::process::Command;
 
 use super::common::{mj_ilc, stderr, stdout};
-use super::servers::{python_with_mujoco, repo};
+use super::servers::{python_for, repo};
 
 #[test]
 fn eight_python_trials_alternating_with_learn_give_the_in_process_errors_to_1e_6() {
-    let Some(python) = python_with_mujoco() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI: no Python with mujoco at target/mujoco4-venv (or $MJ_ILC_PYTHON)"
-        );
-        eprintln!("NOT RUN: no Python with pip's mujoco (target/mujoco4-venv or $MJ_ILC_PYTHON)");
+    let Some(python) = python_for("the Python trials") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

@@ -75,6 +75,23 @@ pub fn rust_server(model: &Path, address: &str, extra: &[&str]) -> Server {
     start(c)
 }
 
+/// The Python with pip's `mujoco` a test of `what` runs on; `None`, said as NOT RUN, where there
+/// is none. Under `CI`, which makes the venv before the tests, there always is one: its absence
+/// fails the test.
+pub fn python_for(what: &str) -> Option<PathBuf> {
+    let python = python_with_mujoco();
+    if python.is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI: no Python with mujoco at target/mujoco4-venv (or $MJ_ILC_PYTHON)"
+        );
+        eprintln!(
+            "NOT RUN ({what}): no Python with pip's mujoco (target/mujoco4-venv or $MJ_ILC_PYTHON)"
+        );
+    }
+    python
+}
+
 /// A Python with pip's `mujoco`: `$MJ_ILC_PYTHON`, else the venv `.ci/run` makes.
 pub fn python_with_mujoco() -> Option<PathBuf> {
     let python = std::env::var_os("MJ_ILC_PYTHON")

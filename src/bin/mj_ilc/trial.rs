@@ -57,26 +57,27 @@ fn log_failure(e: LogError) -> Failure {
     Failure::input(e)
 }
 
+/// The learned signal at `path` for `scenario` on `n` joints, and its name for errors; none
+/// without a path.
+fn feedforward(
+    path: Option<&std::path::Path>,
+    scenario: &mj_ilc::scenario::ValidScenario,
+    n: usize,
+) -> Result<(Option<nalgebra::DMatrix<f64>>, String), Failure> {
+    let Some(p) = path else {
+        return Ok((None, String::new()));
+    };
+    let (dt, samples, output) = (scenario.dt, scenario.steps() + 1, scenario.learning.output);
+    let read = trial_log::read_feedforward(p, n, dt, samples, output).map_err(log_failure)?;
+    Ok((Some(read), p.display().to_string()))
+}
+
 /// `mj_ilc trial`: one trial on the scenario's plant, its log written.
 pub fn trial(args: &TrialArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, None)?;
     let (scenario, arm) = crate::defaults::plant_and_defaults(&args.scenario, scenario)?;
-    let (n, samples, output) = (
-        arm.info().dof(),
-        scenario.steps() + 1,
-        scenario.learning.output,
-    );
-    let dhat = match &args.dhat {
-        Some(p) => Some(
-            trial_log::read_feedforward(p, n, scenario.dt, samples, output).map_err(log_failure)?,
-        ),
-        None => None,
-    };
-    let label = args
-        .dhat
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_default();
+    let (samples, output) = (scenario.steps() + 1, scenario.learning.output);
+    let (dhat, label) = feedforward(args.dhat.as_deref(), &scenario, arm.info().dof())?;
     let played = trial::play(
         &scenario,
         arm.as_ref(),
@@ -108,17 +109,7 @@ pub fn learn(args: &LearnArgs) -> Result<(), Failure> {
     let (n, samples, dt) = (arm.info().dof(), scenario.steps() + 1, scenario.dt);
     let output = scenario.learning.output;
     let log = trial_log::read_trial_log(&args.log, n, dt, samples, output).map_err(log_failure)?;
-    let previous = match &args.previous {
-        Some(p) => {
-            Some(trial_log::read_feedforward(p, n, dt, samples, output).map_err(log_failure)?)
-        }
-        None => None,
-    };
-    let label = args
-        .previous
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_default();
+    let (previous, label) = feedforward(args.previous.as_deref(), &scenario, n)?;
     let law = scenario.learning.law.name().as_str();
     let account = match &args.previous {
         Some(p) => {
