@@ -22,6 +22,8 @@ pub use chain::{
 };
 pub use linearised::{LinearisationError, LtvSystem, Output, PointAt, StepMap};
 pub use nominal::NominalModel;
-pub use rigid_body::{DynamicsError, RigidBodyModel};
+pub use rigid_body::{
+    link_inertial, DynamicsError, LinkFrame, RigidBodyModel, LINK_PARAMETERS, LINK_PARAMETER_NAMES,
+};
 pub use rk4::Rk4;
 pub use two_link::TwoLinkArm;

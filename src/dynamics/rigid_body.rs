@@ -531,5 +531,8 @@ impl NominalModel for RigidBodyModel {
     }
 }
 
+mod regressor;
 #[cfg(test)]
 mod tests;
+
+pub use regressor::{link_inertial, LinkFrame, LINK_PARAMETERS, LINK_PARAMETER_NAMES};
