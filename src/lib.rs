@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod experiment;
 pub mod files;
 pub mod format;
+pub mod identification;
 // The one module allowed to call C: the compiler, not a grep, keeps the FFI in its place.
 #[allow(unsafe_code)]
 pub mod mujoco;

@@ -4,6 +4,7 @@
 pub mod conditions;
 mod error;
 pub(crate) mod html;
+pub mod identification;
 pub mod plots;
 pub mod provenance;
 pub mod result_set;

@@ -172,23 +172,7 @@ fn rows(
                 format!("more than the scenario's {samples} samples"),
             ));
         }
-        let row: Vec<f64> = line
-            .split(',')
-            .map(|f| f.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| bad(Some(at), "a field that is not a number".into()))?;
-        if row.len() != columns {
-            return Err(bad(
-                Some(at),
-                format!("{} fields; the header has {columns}", row.len()),
-            ));
-        }
-        if let Some(c) = row.iter().position(|v| !v.is_finite()) {
-            return Err(bad(
-                Some(at),
-                format!("field {} is not a finite number", c + 1),
-            ));
-        }
+        let row = parse_row(line, columns).map_err(|what| bad(Some(at), what))?;
         let t = i as f64 * dt;
         if (row[0] - t).abs() > TIME_TOLERANCE * dt {
             return Err(bad(
@@ -244,6 +228,32 @@ pub fn read_trial_log(
     output: LearningOutput,
 ) -> Result<TrialLog, LogError> {
     let text = read_text(path, samples, 3 * n + 1)?;
+    let (h, with_dq) = log_header(path, &text, n, output)?;
+    let width = if with_dq { 3 * n + 1 } else { 2 * n + 1 };
+    let rows = rows(path, &text, width, dt, samples, h)?;
+    let column = |offset: usize| DMatrix::from_fn(n, samples, |j, i| rows[i][offset + j]);
+    let q = column(1);
+    let (qd, tau) = if with_dq {
+        (column(1 + n), column(1 + 2 * n))
+    } else {
+        (derived_velocity(&q, dt), column(1 + n))
+    };
+    Ok(TrialLog {
+        q,
+        qd,
+        tau,
+        qd_derived: !with_dq,
+    })
+}
+
+/// Where the data of the log `text` of `n` joints begin (the header's line, from 1), and
+/// whether it has `dq` columns.
+fn log_header(
+    path: &Path,
+    text: &str,
+    n: usize,
+    output: LearningOutput,
+) -> Result<(usize, bool), LogError> {
     let bad = |line, what: String| LogError {
         path: path.to_path_buf(),
         line: Some(line),
@@ -271,21 +281,7 @@ pub fn read_trial_log(
             ),
         ));
     }
-    let width = if with_dq { 3 * n + 1 } else { 2 * n + 1 };
-    let rows = rows(path, &text, width, dt, samples, h + 1)?;
-    let column = |offset: usize| DMatrix::from_fn(n, samples, |j, i| rows[i][offset + j]);
-    let q = column(1);
-    let (qd, tau) = if with_dq {
-        (column(1 + n), column(1 + 2 * n))
-    } else {
-        (derived_velocity(&q, dt), column(1 + n))
-    };
-    Ok(TrialLog {
-        q,
-        qd,
-        tau,
-        qd_derived: !with_dq,
-    })
+    Ok((h + 1, with_dq))
 }
 
 /// q̇ from q by central differences, one-sided at the ends.
@@ -297,6 +293,117 @@ fn derived_velocity(q: &DMatrix<f64>, dt: f64) -> DMatrix<f64> {
         i if i == last => (q[(j, last)] - q[(j, last - 1)]) / dt,
         i => (q[(j, i + 1)] - q[(j, i - 1)]) / (2.0 * dt),
     })
+}
+
+/// A measured log of any length, as identification reads it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredLog {
+    /// Its q, q̇ and τ.
+    pub log: TrialLog,
+    /// Its sampling period, s: the first two rows' difference in t.
+    pub dt: f64,
+}
+
+/// Largest number of rows of a measured log: an hour at 1 ms.
+pub const MAX_LOG_SAMPLES: usize = crate::scenario::MAX_SAMPLES;
+
+/// Reads the trial log at `path` of `n` joints with torque columns, of any length of at
+/// least three samples, evenly spaced in t (to [`TIME_TOLERANCE`] of the first two rows'
+/// step) from any start.
+///
+/// # Errors
+/// The file cannot be read, is not a torque log of format 1 of `n` joints, has a t that does
+/// not increase or is off the first step's grid, a number that is not finite, or fewer than
+/// three rows (the error names the line).
+pub fn read_measured_log(path: &Path, n: usize) -> Result<MeasuredLog, LogError> {
+    let text = read_text(path, MAX_LOG_SAMPLES, 3 * n + 1)?;
+    let bad = |line: usize, what: String| LogError {
+        path: path.to_path_buf(),
+        line: Some(line),
+        what,
+    };
+    let (h, with_dq) = log_header(path, &text, n, LearningOutput::Torque)?;
+    let width = if with_dq { 3 * n + 1 } else { 2 * n + 1 };
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut dt = f64::NAN;
+    let mut last = h;
+    for (k, line) in text.lines().enumerate().skip(h) {
+        let at = k + 1;
+        last = at;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let row = parse_row(line, width).map_err(|what| bad(at, what))?;
+        if let Some(prev) = rows.last() {
+            let t_prev = prev[0];
+            if row[0] <= t_prev {
+                return Err(bad(
+                    at,
+                    format!(
+                        "t = {} s does not increase (the row before is at {} s)",
+                        crate::format::number(row[0]),
+                        crate::format::number(t_prev)
+                    ),
+                ));
+            }
+            if rows.len() == 1 {
+                dt = row[0] - t_prev;
+            }
+            let expected = rows[0][0] + rows.len() as f64 * dt;
+            if (row[0] - expected).abs() > TIME_TOLERANCE * dt {
+                return Err(bad(
+                    at,
+                    format!(
+                        "t = {} s; sample {} is at {} s (evenly spaced at the first two rows' dt = {} s)",
+                        crate::format::number(row[0]),
+                        rows.len(),
+                        crate::format::number(expected),
+                        crate::format::number(dt)
+                    ),
+                ));
+            }
+        }
+        rows.push(row);
+    }
+    if rows.len() < 3 {
+        return Err(bad(
+            last,
+            format!("{} samples; a log needs at least 3", rows.len()),
+        ));
+    }
+    let samples = rows.len();
+    let column = |offset: usize| DMatrix::from_fn(n, samples, |j, i| rows[i][offset + j]);
+    let q = column(1);
+    let (qd, tau) = if with_dq {
+        (column(1 + n), column(1 + 2 * n))
+    } else {
+        (derived_velocity(&q, dt), column(1 + n))
+    };
+    Ok(MeasuredLog {
+        log: TrialLog {
+            q,
+            qd,
+            tau,
+            qd_derived: !with_dq,
+        },
+        dt,
+    })
+}
+
+/// One CSV row of `width` finite numbers.
+fn parse_row(line: &str, width: usize) -> Result<Vec<f64>, String> {
+    let row: Vec<f64> = line
+        .split(',')
+        .map(|f| f.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| "a field that is not a number".to_string())?;
+    if row.len() != width {
+        return Err(format!("{} fields; the header has {width}", row.len()));
+    }
+    if let Some(c) = row.iter().position(|v| !v.is_finite()) {
+        return Err(format!("field {} is not a finite number", c + 1));
+    }
+    Ok(row)
 }
 
 /// Reads the feed-forward at `path`: `t,dhat1..dhatn` (`t,delta_q1..delta_qn` for a reference

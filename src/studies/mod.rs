@@ -9,6 +9,7 @@ pub mod bench;
 pub mod checked_run;
 pub mod compare;
 pub mod eta_limit;
+pub mod identify;
 pub mod lifted;
 pub mod robustness;
 pub mod trial;

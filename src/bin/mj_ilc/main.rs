@@ -20,6 +20,7 @@ mod conditions;
 mod defaults;
 mod failure;
 mod flag_values;
+mod identify;
 mod init;
 mod laws;
 mod lifted;
@@ -119,6 +120,12 @@ enum Command {
     /// One learning step from a trial's log: the next feed-forward, and its account beside it.
     #[command(allow_negative_numbers = true)]
     Learn(trial::LearnArgs),
+    /// Identifies the nominal model from trial logs: the base parameters of the model's chain
+    /// (ten inertial parameters per link, armature, viscous and Coulomb friction per joint) by
+    /// least squares with standard errors, a physically consistent model that fits them
+    /// (identified.xml, usable as nominal.model), and the fit per joint on every log and a
+    /// held-out one, beside the nominal file's (identification.json)
+    Identify(identify::IdentifyArgs),
     /// Prints the JSON Schema (draft 2020-12) of a scenario file, for an editor to check them.
     ///
     /// The schema is generated from the types the reader parses into: every key, its type,
@@ -203,6 +210,7 @@ fn main() -> ExitCode {
         Some(Command::Chain(args)) => chain::chain(args),
         Some(Command::Init(args)) => init::init(args),
         Some(Command::Schema(args)) => schema::schema(args),
+        Some(Command::Identify(args)) => identify::identify(args),
         Some(Command::Sweep(args)) => sweep::sweep(args),
         Some(Command::Trial(args)) => trial::trial(args),
         Some(Command::Learn(args)) => trial::learn(args),
