@@ -13,8 +13,7 @@
 //! triangular factor has where a diagonal entry is 0 (for a convex function of L Lᵀ with L
 //! square, a local minimum is a global one: Journée, Bach, Absil and Sepulchre, SIAM J. Optim.
 //! 2010), at the price of six redundant unknowns, which Levenberg–Marquardt's damping handles.
-//! On the paper's arm with a point-mass payload, a truth on the boundary, the triangular
-//! factor stopped at 0.1 % misfit and the full one reaches 0.008 %. Armature, damping and friction are
+//! (A point-mass payload is such a truth on the boundary.) Armature, damping and friction are
 //! kept ≥ 0 by projection (a bound unknown the fit pushes below 0 leaves the step).
 //!
 //! The solve is Levenberg–Marquardt on ‖R T π − z‖² + ε Σ cᵢ² (πᵢ − π_nom,i)², where R and z
