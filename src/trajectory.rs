@@ -1,20 +1,38 @@
-//! The desired trajectory q_d(t) with its analytic derivatives.
+//! The desired trajectory q_d(t) with its analytic derivatives: the paper's rest-to-rest motion,
+//! or a periodic Fourier series ([`fourier`]).
 
 use nalgebra::DVector;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// The rest-to-rest trajectory of section 4, for n joints:
-/// q_d,j(t) = start_j + travel_j · (s − sin(2πs)/(2π)), s = t/T, 0 ≤ t ≤ T.
+pub mod fourier;
+
+pub use fourier::{FourierError, FourierSeries, MAX_HARMONICS};
+
+/// The desired trajectory over a horizon T, for n joints, in one of two shapes:
 ///
-/// Each joint turns by `travel_j`, starting and ending at rest. The paper's is T = 4 s,
-/// start = (−π/2, 0) rad, travel = (π/2, π/2) rad (printed as ¼(2πt/4 − sin(2πt/4))).
+/// - rest to rest ([`Trajectory::new`]), the shape of section 4:
+///   q_d,j(t) = start_j + travel_j · (s − sin(2πs)/(2π)), s = t/T, 0 ≤ t ≤ T. Each joint turns
+///   by `travel_j`, starting and ending at rest. The paper's is T = 4 s, start = (−π/2, 0) rad,
+///   travel = (π/2, π/2) rad (printed as ¼(2πt/4 − sin(2πt/4)));
+/// - a finite Fourier series per joint ([`Trajectory::fourier`], [`FourierSeries`]), periodic
+///   with the series' base frequency, run for T.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     duration: f64,
-    start: DVector<f64>,
-    /// travel / (2π), the factor of (2πs − sin 2πs) in the paper's form. For the paper's π/2 it is
-    /// exactly 0.25 (a power-of-two ratio), so the paper's arithmetic is kept bit for bit.
-    amplitude: DVector<f64>,
+    shape: Shape,
+}
+
+/// What q_d(t) is made of.
+#[derive(Debug, Clone, PartialEq)]
+enum Shape {
+    RestToRest {
+        start: DVector<f64>,
+        /// travel / (2π), the factor of (2πs − sin 2πs) in the paper's form. For the paper's π/2
+        /// it is exactly 0.25 (a power-of-two ratio), so the paper's arithmetic is kept bit for
+        /// bit.
+        amplitude: DVector<f64>,
+    },
+    Fourier(FourierSeries),
 }
 
 /// Desired position, velocity and acceleration at one instant (n each).
@@ -53,8 +71,29 @@ impl Trajectory {
         assert_eq!(start.len(), travel.len(), "start and travel lengths");
         Trajectory {
             duration,
-            start: DVector::from_column_slice(start),
-            amplitude: DVector::from_iterator(travel.len(), travel.iter().map(|t| t / (2.0 * PI))),
+            shape: Shape::RestToRest {
+                start: DVector::from_column_slice(start),
+                amplitude: DVector::from_iterator(
+                    travel.len(),
+                    travel.iter().map(|t| t / (2.0 * PI)),
+                ),
+            },
+        }
+    }
+
+    /// The Fourier series `series` run over `duration` T (s); its joints are the trajectory's.
+    pub fn fourier(duration: f64, series: FourierSeries) -> Self {
+        Trajectory {
+            duration,
+            shape: Shape::Fourier(series),
+        }
+    }
+
+    /// The Fourier series this trajectory follows, if it is one ([`Trajectory::fourier`]).
+    pub fn fourier_series(&self) -> Option<&FourierSeries> {
+        match &self.shape {
+            Shape::Fourier(series) => Some(series),
+            Shape::RestToRest { .. } => None,
         }
     }
 
@@ -74,18 +113,32 @@ impl Trajectory {
 
     /// The number of joints.
     pub fn dof(&self) -> usize {
-        self.start.len()
+        match &self.shape {
+            Shape::RestToRest { start, .. } => start.len(),
+            Shape::Fourier(series) => series.dof(),
+        }
     }
 
-    /// q_d, q̇_d, q̈_d at time `t` (s), written into `out` (allocation-free).
+    /// q_d, q̇_d, q̈_d at time `t` (s), written into `out` (allocation-free; `out` has n
+    /// entries, as [`Reference::zeros`] makes it).
     pub fn at_into(&self, t: f64, out: &mut Reference) {
-        let w = 2.0 * PI / self.duration;
-        let (s, c) = (w * t).sin_cos();
-        for j in 0..self.start.len() {
-            let a = self.amplitude[j];
-            out.q[j] = self.start[j] + a * (w * t - s);
-            out.qd[j] = a * (w * (1.0 - c));
-            out.qdd[j] = a * (w * w * s);
+        match &self.shape {
+            Shape::RestToRest { start, amplitude } => {
+                let w = 2.0 * PI / self.duration;
+                let (s, c) = (w * t).sin_cos();
+                for j in 0..start.len() {
+                    let a = amplitude[j];
+                    out.q[j] = start[j] + a * (w * t - s);
+                    out.qd[j] = a * (w * (1.0 - c));
+                    out.qdd[j] = a * (w * w * s);
+                }
+            }
+            Shape::Fourier(series) => series.eval_into(
+                t,
+                out.q.as_mut_slice(),
+                out.qd.as_mut_slice(),
+                out.qdd.as_mut_slice(),
+            ),
         }
     }
 
@@ -120,7 +173,10 @@ mod tests {
     /// bits), and the general form start + travel·(s − sin(2πs)/(2π)) holds for any n to rounding.
     #[test]
     fn travel_form_matches_for_any_n() {
-        assert_eq!(Trajectory::paper().amplitude[0], 0.25);
+        let Shape::RestToRest { amplitude, .. } = Trajectory::paper().shape else {
+            unreachable!("the paper's trajectory is rest to rest")
+        };
+        assert_eq!(amplitude[0], 0.25);
         let tr = Trajectory::new(2.0, &[0.1, -0.2, 0.3], &[0.5, -1.0, 2.0]);
         let s: f64 = 0.7 / 2.0;
         let r = tr.at(0.7);
@@ -154,5 +210,28 @@ mod tests {
             assert!(((b.q - a.q) / (2.0 * h) - r.qd).amax() < 1e-8);
             assert!(((b.qd - a.qd) / (2.0 * h) - r.qdd).amax() < 1e-8);
         }
+    }
+
+    /// A Fourier trajectory evaluates to its series, and says which series it is.
+    #[test]
+    fn fourier_shape_is_its_series() {
+        let series = FourierSeries::new(
+            0.25,
+            vec![0.1, 0.2],
+            vec![vec![0.3, 0.1], vec![0.0, -0.2]],
+            vec![vec![0.05, 0.0], vec![0.1, 0.1]],
+        )
+        .unwrap();
+        let tr = Trajectory::fourier(4.0, series.clone());
+        assert_eq!(tr.dof(), 2);
+        assert_eq!(tr.fourier_series(), Some(&series));
+        assert_eq!(Trajectory::paper().fourier_series(), None);
+        let (mut q, mut qd, mut qdd) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        series.eval_into(1.7, &mut q, &mut qd, &mut qdd);
+        let r = tr.at(1.7);
+        assert_eq!(
+            (r.q.as_slice(), r.qd.as_slice(), r.qdd.as_slice()),
+            (&q[..], &qd[..], &qdd[..])
+        );
     }
 }

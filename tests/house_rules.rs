@@ -18,6 +18,7 @@ const PARTS: &[(&str, &str)] = &[
     ("src/mujoco/", "mujoco"),
     ("src/dynamics/", "dynamics"),
     ("src/trajectory.rs", "signals"),
+    ("src/trajectory/", "signals"),
     ("src/disturbance.rs", "signals"),
     ("src/format.rs", "signals"),
     ("src/files.rs", "signals"),

@@ -123,6 +123,7 @@ fn loop_does_not_allocate_per_step_or_per_iteration() {
                 duration,
                 start: Some(vec![0.1; 7]),
                 travel: Some(vec![0.2; 7]),
+                fourier: None,
             },
             iterations,
             disturbance: DisturbanceSpec {

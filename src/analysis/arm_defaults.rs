@@ -7,6 +7,7 @@
 //!   range (0 for an unlimited joint), held inside the range;
 //! - **travel**: 0.5 rad (0.05 m on a slide joint) towards the side of the range with more room,
 //!   at most half of that room;
+//!   (neither start nor travel for a `trajectory.fourier`, which is the whole q_d(t));
 //! - **disturbance**: on each joint a_j (sin(πt) + ½ sin(2πt)), the paper's shape, with a_j a
 //!   fifth of the largest torque the nominal model needs along q_d (so it is felt on every joint,
 //!   whatever the arm's size);
@@ -120,12 +121,14 @@ pub fn fill(
         }
         return Ok((s, filled));
     }
-    if s.trajectory.start.is_none() {
+    // A Fourier series is the whole q_d(t): nothing to start from or travel by.
+    let rest_to_rest = s.trajectory.fourier.is_none();
+    if rest_to_rest && s.trajectory.start.is_none() {
         let (q0, from) = start(arm);
         s.trajectory.start = Some(q0);
         filled.keys.push(("trajectory.start".into(), from));
     }
-    if s.trajectory.travel.is_none() {
+    if rest_to_rest && s.trajectory.travel.is_none() {
         let start = s.trajectory.start.clone().unwrap_or_default();
         s.trajectory.travel = Some(travel(arm, &start));
         filled.keys.push((
@@ -187,15 +190,17 @@ pub fn fill(
     Ok((s, filled))
 }
 
-/// The paper's start, travel and disturbance written out.
+/// The paper's start, travel (unless the trajectory is a Fourier series) and disturbance
+/// written out.
 fn paper_explicit(s: &mut Scenario, filled: &mut Filled) {
-    if s.trajectory.start.is_none() {
+    let rest_to_rest = s.trajectory.fourier.is_none();
+    if rest_to_rest && s.trajectory.start.is_none() {
         s.trajectory.start = Some(Trajectory::PAPER_START.to_vec());
         filled
             .keys
             .push(("trajectory.start".into(), "the paper's".into()));
     }
-    if s.trajectory.travel.is_none() {
+    if rest_to_rest && s.trajectory.travel.is_none() {
         s.trajectory.travel = Some(Trajectory::PAPER_TRAVEL.to_vec());
         filled
             .keys

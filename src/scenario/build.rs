@@ -134,13 +134,18 @@ impl ValidScenario {
         })
     }
 
-    /// The desired trajectory for `n` joints; the error names a missing or wrong-length
-    /// `trajectory.start` or `trajectory.travel`.
+    /// The desired trajectory for `n` joints: the Fourier series of `trajectory.fourier` if
+    /// given, else rest to rest; the error names a missing or wrong-length `trajectory.start`
+    /// or `trajectory.travel`, or a `trajectory.fourier` list that is not n long.
     ///
     /// # Errors
-    /// `trajectory.start` or `trajectory.travel` missing (for n ≠ 2) or not n long.
+    /// `trajectory.start` or `trajectory.travel` missing (for n ≠ 2) or not n long; with
+    /// `trajectory.fourier`, its `offset`, `sine` or `cosine` not n long.
     pub fn trajectory(&self, n: usize) -> Result<Trajectory, InvalidValue> {
         let t = &self.trajectory;
+        if let Some(fourier) = &t.fourier {
+            return Ok(Trajectory::fourier(t.duration, fourier.series(n)?));
+        }
         let pick = |key: &str, v: &Option<Vec<f64>>, paper: [f64; 2]| match v {
             Some(v) => per_joint::check_len(key, v, n).map(|()| v.clone()),
             None if n == 2 => Ok(paper.to_vec()),

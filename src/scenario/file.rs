@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::error::InvalidValue;
 use super::learning::{Law, NormOptimalSpec};
 use super::per_joint::PerJoint;
-use super::spec::{NoiseSpec, Scenario};
+use super::spec::{FourierSpec, NoiseSpec, Scenario};
 use super::validate::ValidScenario;
 use crate::disturbance::Sine;
 
@@ -282,6 +282,12 @@ fn shape_of(mut s: Scenario) -> serde_json::Value {
         q_std: 0.0,
         qd_std: 0.0,
         seed: Some(0),
+    });
+    s.trajectory.fourier = Some(FourierSpec {
+        base_frequency: 1.0,
+        offset: vec![0.0],
+        sine: vec![vec![0.0]],
+        cosine: vec![vec![0.0]],
     });
     s.disturbance.sines = Some(vec![vec![Sine {
         amplitude: 0.0,

@@ -16,6 +16,7 @@
 pub mod build;
 mod error;
 pub mod file;
+mod fourier;
 pub(crate) mod laws;
 pub mod learning;
 pub mod nominal;
@@ -33,8 +34,8 @@ pub use nominal::{Nominal, NominalError};
 pub use per_joint::PerJoint;
 pub use schema::schema;
 pub use spec::{
-    DisturbanceSpec, GainsSpec, LimitsSpec, NoiseSpec, NominalSpec, PlantSpec, Scenario,
-    TrajectorySpec, MAX_ITERATIONS, MAX_SAMPLES, PAPER_GAINS,
+    DisturbanceSpec, FourierSpec, GainsSpec, LimitsSpec, NoiseSpec, NominalSpec, PlantSpec,
+    Scenario, TrajectorySpec, MAX_ITERATIONS, MAX_SAMPLES, PAPER_GAINS,
 };
 pub use validate::ValidScenario;
 

@@ -174,19 +174,25 @@ impl GainsSpec {
     }
 }
 
-/// The desired trajectory: q_d,j(t) = start_j + travel_j (s − sin(2πs)/(2π)), s = t/T.
+/// The desired trajectory: q_d,j(t) = start_j + travel_j (s − sin(2πs)/(2π)), s = t/T, or with
+/// `fourier` a periodic Fourier series.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrajectorySpec {
     /// Horizon T, s.
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
-    /// q_d(0) per joint, rad; `null`: the paper's (−π/2, 0), for n = 2 only.
+    /// q_d(0) per joint, rad; `null`: the paper's (−π/2, 0), for n = 2 only. Not with `fourier`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub start: Option<Vec<f64>>,
-    /// q_d(T) − q_d(0) per joint, rad; `null`: the paper's (π/2, π/2), for n = 2 only.
+    /// q_d(T) − q_d(0) per joint, rad; `null`: the paper's (π/2, π/2), for n = 2 only. Not with
+    /// `fourier`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub travel: Option<Vec<f64>>,
+    /// A periodic q_d(t) instead of the rest-to-rest one: a finite Fourier series per joint
+    /// (`start` and `travel` then absent); `null`: rest to rest.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fourier: Option<FourierSpec>,
 }
 
 impl Default for TrajectorySpec {
@@ -195,8 +201,29 @@ impl Default for TrajectorySpec {
             duration: Trajectory::PAPER_DURATION,
             start: None,
             travel: None,
+            fourier: None,
         }
     }
+}
+
+/// A finite Fourier series per joint (Swevers' form), ω_f = 2π·`base_frequency`, l = 1..L:
+/// q_d,j(t) = offset_j + Σ_l [a_jl/(l ω_f) sin(l ω_f t) − b_jl/(l ω_f) cos(l ω_f t)], with
+/// a = `sine` and b = `cosine`. The plant starts at q_d(0) with q̇_d(0) = Σ_l a_jl: a series
+/// whose `sine` coefficients sum to 0 on every joint starts at rest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FourierSpec {
+    /// The base frequency f, Hz (the period is 1/f); > 0, and L·f at most the Nyquist frequency
+    /// 1/(2 dt).
+    #[schemars(extend("exclusiveMinimum" = 0))]
+    pub base_frequency: f64,
+    /// offset_j per joint, rad (n numbers).
+    pub offset: Vec<f64>,
+    /// a_jl, rad/s: n lists of L numbers, the same L for every joint and for `cosine`
+    /// (1 ≤ L ≤ 50).
+    pub sine: Vec<Vec<f64>>,
+    /// b_jl, rad/s: n lists of L numbers, as `sine`.
+    pub cosine: Vec<Vec<f64>>,
 }
 
 /// The external disturbance d(t).

@@ -93,6 +93,9 @@ impl Scenario {
         self.check_socket()?;
         self.check_numbers()?;
         self.check_horizon()?;
+        if let Some(fourier) = &self.trajectory.fourier {
+            fourier.check(&self.trajectory, self.dt)?;
+        }
         self.check_disturbance()?;
         self.validate_learning()?;
         self.validate_noise()

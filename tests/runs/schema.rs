@@ -108,6 +108,8 @@ fn documents_the_reader_accepts_validate() {
                "plant": {"model": null}, "noise": null, "disturbance": {"sines": null}}),
         json!({"disturbance": {"scale": 0.5,
                                "sines": [[{"amplitude": 1, "frequency_hz": 2, "phase": 0.1}], []]}}),
+        json!({"trajectory": {"duration": 2, "fourier": {"base_frequency": 0.5, "offset": [0, 0.1],
+                              "sine": [[0.1, -0.1], [0.2, -0.2]], "cosine": [[0, 0], [0.1, 0]]}}}),
     ];
     let v = validator();
     let dir = tempfile::tempdir().unwrap();
@@ -180,6 +182,17 @@ fn bad_documents_are_refused_for_their_reason() {
             "const",
         ),
         (json!({"learning": {"gamma": 0.5}}), "/learning", "required"),
+        (
+            json!({"trajectory": {"fourier": {"base_frequency": 0.5, "offset": [0, 0]}}}),
+            "/trajectory/fourier",
+            "required",
+        ),
+        (
+            json!({"trajectory": {"fourier": {"base_frequency": 0, "offset": [0],
+                                              "sine": [[0.1]], "cosine": [[0]]}}}),
+            "/trajectory/fourier/base_frequency",
+            "exclusiveMinimum",
+        ),
         (json!({"iterations": 0}), "/iterations", "minimum"),
         (json!({"dt": 0}), "/dt", "exclusiveMinimum"),
         (
