@@ -23,6 +23,7 @@ mod flag_values;
 mod init;
 mod laws;
 mod lifted;
+mod log_dir;
 mod progress;
 #[cfg(feature = "render")]
 mod render;

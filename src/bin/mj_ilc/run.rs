@@ -14,6 +14,7 @@ use mj_ilc::studies::checked_run::{self, DhatCheck};
 use mj_ilc::studies::compare::CHECKPOINTS;
 
 use crate::defaults::plant_and_defaults;
+use crate::log_dir::TrialLogs;
 use crate::progress::Progress;
 use crate::scenario_args::positive_count;
 use crate::{build_scenario, commit, in_config, result_set, Failure, OutputArgs, ScenarioArgs};
@@ -33,6 +34,11 @@ pub struct RunArgs {
     /// Also write trace_k<k>.csv for every k that is a multiple of K
     #[arg(long, value_name = "K", value_parser = positive_count)]
     trace_every: Option<usize>,
+
+    /// Also write every iteration's trial log, DIR/trial_k<k>.csv (the format of `trial
+    /// --log-out`), creating DIR if needed
+    #[arg(long, value_name = "DIR")]
+    log_dir: Option<PathBuf>,
 
     /// Print the table row of k = 1, every K-th iteration and the last [default: every
     /// iteration up to 100 iterations; beyond, k = 1, 5, 10, 20, 100, 1000 and every tenth of
@@ -106,6 +112,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     if let Some(w) = &arm.info().load_warning {
         errln!("warning: MuJoCo, loading the model: {w}");
     }
+    let mut logs = TrialLogs::new(args.log_dir.as_deref(), scenario.learning.output)?;
     let label = run_label(args, &scenario);
     let scenario = scenario.with(absolute_model_path).map_err(Failure::input)?;
     let options = OutputOptions {
@@ -134,11 +141,13 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         }
         progress.set(stats.k, format!("RMS {:.3e} rad", stats.rms_error));
         files.observe(stats, trace);
+        logs.observe(stats, trace);
     };
     let result =
         checked_run::run_announced(plan, arm.as_ref(), args.dhat_check, &mut heading, &mut row)
             .map_err(Failure::run)?;
     progress.finish();
+    logs.finish()?;
     for w in &result.warnings {
         errln!("warning: {w}");
     }
