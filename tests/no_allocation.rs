@@ -9,7 +9,7 @@ use mj_ilc::experiment;
 use mj_ilc::plant::{
     load_arm, load_arm_xml, AnalyticArm, AnalyticPlant, ArmInfo, MujocoPlant, Plant, PlantFactory,
 };
-use mj_ilc::scenario::{DisturbanceSpec, Scenario, TrajectorySpec};
+use mj_ilc::scenario::{DisturbanceSpec, FourierSpec, Scenario, TrajectorySpec};
 
 struct Counting;
 
@@ -143,4 +143,25 @@ fn loop_does_not_allocate_per_step_or_per_iteration() {
     let chain = arm7.info().chain.clone().unwrap();
     let mut an7 = AnalyticPlant::new(Box::new(RigidBodyModel::new(&chain).unwrap()), 0.001);
     assert_eq!(run(1.0, 2, &mut an7), run(4.0, 5, &mut an7));
+
+    // A Fourier-series q_d (three harmonics) is evaluated without allocating, as the
+    // rest-to-rest one is.
+    let fourier = |duration: f64, iterations: usize, plant: &mut dyn Plant| {
+        let s = Scenario {
+            trajectory: TrajectorySpec {
+                duration,
+                fourier: Some(FourierSpec {
+                    base_frequency: 0.25,
+                    offset: vec![-1.5, 0.5],
+                    sine: vec![vec![0.4, -0.2, -0.2], vec![0.3, 0.1, -0.4]],
+                    cosine: vec![vec![0.2, 0.0, 0.1], vec![-0.1, 0.2, 0.0]],
+                }),
+                ..TrajectorySpec::default()
+            },
+            iterations,
+            ..Scenario::default()
+        };
+        allocations_of(&s, analytic.info(), plant, Box::new(s.nominal.params()))
+    };
+    assert_eq!(fourier(1.0, 2, &mut an), fourier(4.0, 5, &mut an));
 }

@@ -152,6 +152,9 @@ mod tests {
         s
     }
 
+    /// A change to a valid `trajectory`.
+    type Change = Box<dyn FnOnce(&mut TrajectorySpec)>;
+
     fn fourier(t: &mut TrajectorySpec) -> &mut FourierSpec {
         t.fourier.as_mut().unwrap()
     }
@@ -159,7 +162,7 @@ mod tests {
     /// Each refusal names its key, and says why.
     #[test]
     fn bad_series_are_refused_by_key() {
-        let cases: [(Box<dyn FnOnce(&mut TrajectorySpec)>, &str, &str); 10] = [
+        let cases: [(Change, &str, &str); 10] = [
             (
                 Box::new(|t| t.start = Some(vec![0.0, 0.0])),
                 "trajectory.start",
@@ -244,6 +247,18 @@ mod tests {
         assert_eq!(back, s);
         let plain = serde_json::to_value(Scenario::default()).unwrap();
         assert!(plain["trajectory"].get("fourier").is_none(), "{plain}");
+    }
+
+    /// A sweep (and anything else that names keys by dotted path) may vary the series.
+    #[test]
+    fn its_keys_are_scenario_keys() {
+        for key in ["base_frequency", "offset", "sine", "cosine"] {
+            assert!(
+                crate::scenario::has_key(&format!("trajectory.fourier.{key}")),
+                "{key}"
+            );
+        }
+        assert!(!crate::scenario::has_key("trajectory.fourier.phase"));
     }
 
     /// Lengths against the plant's n are checked when planning, naming the key.

@@ -1,4 +1,4 @@
-//! The main job and what it writes: flags, bad input, the report, scenario files, result sets, torque limits, the d-hat check, any plant.
+//! The main job and what it writes: flags, bad input, the report, scenario files, result sets, torque limits, the d-hat check, any plant, Fourier trajectories, trial logs.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -7,6 +7,7 @@ mod any_plant;
 mod bad_input;
 mod cli;
 mod dhat;
+mod fourier;
 mod fuzz_inputs;
 mod paper_reproduction;
 mod report;
@@ -14,3 +15,4 @@ mod result_sets;
 mod scenario_files;
 mod schema;
 mod torque_limits;
+mod trial_logs;
