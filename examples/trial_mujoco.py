@@ -23,6 +23,31 @@ def per_joint(value, n):
     return np.full(n, float(value)) if np.isscalar(value) else np.asarray(value, float)
 
 
+def desired(traj, T):
+    """q_d, q'_d, q''_d at t as trajectory.fourier or start/travel give them
+    (docs/guide/scenarios.md)."""
+    f = traj.get("fourier")
+    if f is None:
+        start = np.asarray(traj["start"], float)
+        amp = np.asarray(traj["travel"], float) / (2 * math.pi)
+        w = 2 * math.pi / T
+
+        def rest_to_rest(t):
+            sn, cs = math.sin(w * t), math.cos(w * t)
+            return start + amp * (w * t - sn), amp * w * (1 - cs), amp * w * w * sn
+
+        return rest_to_rest
+    offset = np.asarray(f["offset"], float)
+    a, b = np.asarray(f["sine"], float), np.asarray(f["cosine"], float)
+    lw = 2 * math.pi * f["base_frequency"] * np.arange(1, a.shape[1] + 1)
+
+    def fourier(t):
+        sn, cs = np.sin(lw * t), np.cos(lw * t)
+        return (offset + (a * sn - b * cs) @ (1 / lw), a @ cs + b @ sn, (b * cs - a * sn) @ lw)
+
+    return fourier
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("scenario")
@@ -41,21 +66,18 @@ def main():
     nominal_m.opt.gravity[:] = 0.0  # C(q, q')q' alone in qfrc_bias
     plant, nominal = mujoco.MjData(plant_m), mujoco.MjData(nominal_m)
     n = plant_m.nv
-    start = np.asarray(s["trajectory"]["start"], float)
-    amp = np.asarray(s["trajectory"]["travel"], float) / (2 * math.pi)
-    w = 2 * math.pi / T
+    q_desired = desired(s["trajectory"], T)
     kv, kp = per_joint(s["gains"]["kv"], n), per_joint(s["gains"]["kp"], n)
     dis = s["disturbance"]
     dhat = np.zeros((steps + 1, n))
     if a.dhat:
         dhat = np.loadtxt(a.dhat, delimiter=",", skiprows=1)[:, 1:].reshape(steps + 1, n)
-    plant.qpos[:] = start  # q_d(0); q'_d(0) = 0
+    plant.qpos[:], plant.qvel[:] = q_desired(0.0)[:2]  # q_d(0), q'_d(0)
     mujoco.mj_forward(plant_m, plant)
     rows, sum_sq = [], 0.0
     for i in range(steps + 1):
         t = i * dt
-        sn, cs = math.sin(w * t), math.cos(w * t)
-        qd, qdd_d, qddd = start + amp * (w * t - sn), amp * w * (1 - cs), amp * w * w * sn
+        qd, qdd_d, qddd = q_desired(t)
         q, v = plant.qpos.copy(), plant.qvel.copy()
         e, ed = qd - q, qdd_d - v
         nominal.qpos[:], nominal.qvel[:] = q, v
