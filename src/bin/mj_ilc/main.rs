@@ -24,6 +24,7 @@ mod identify;
 mod init;
 mod laws;
 mod lifted;
+mod log_dir;
 mod progress;
 #[cfg(feature = "render")]
 mod render;
