@@ -32,6 +32,9 @@ use crate::dynamics::LINK_PARAMETERS;
 /// identifiable combination by about this fraction.
 pub const PRIOR_WEIGHT: f64 = 1e-6;
 
+/// The least curvature Marquardt's damping scales with, as a fraction of the largest.
+const FLOOR: f64 = 1e-10;
+
 /// Largest number of Levenberg–Marquardt steps.
 pub const MAX_STEPS: usize = 5000;
 
@@ -212,10 +215,11 @@ pub fn consistent(r_t: &DMatrix<f64>, z: &DVector<f64>, nominal: &DVector<f64>) 
         }
         let gtg = g.transpose() * &g;
         let mut a = gtg.clone();
+        // Marquardt's scaling, floored at FLOOR of the largest curvature: an unknown the fit
+        // barely feels would otherwise be stepped without bound (a unit for one out of the step).
+        let floor = FLOOR * (0..m).map(|i| gtg[(i, i)]).fold(0.0, f64::max);
         for i in 0..m {
-            // Marquardt's scaling, and a unit for an unknown out of the step (or one the
-            // overparametrised factor leaves free at this point).
-            a[(i, i)] += mu * gtg[(i, i)] + if gtg[(i, i)] == 0.0 { 1.0 } else { 0.0 };
+            a[(i, i)] += mu * gtg[(i, i)].max(floor) + if gtg[(i, i)] == 0.0 { 1.0 } else { 0.0 };
         }
         let Some(chol) = a.cholesky() else {
             mu *= 10.0;

@@ -11,6 +11,7 @@
 //! here knows the simulator.
 
 pub mod consistent;
+pub mod excitation;
 pub mod mjcf;
 pub mod samples;
 pub mod structure;
@@ -221,9 +222,24 @@ pub fn identify(
     let z = aug.view((0, r), (r, 1)).column(0).into_owned();
     let residual = aug[(r, r)].abs();
     let norms = DVector::from_fn(r, |c, _| r_b.column(c).norm());
-    let unit = DMatrix::from_fn(r, r, |i, c| r_b[(i, c)] / norms[c]);
-    let singular = unit.singular_values();
-    let condition = singular.max() / singular.min();
+    // A column the data leave at zero stays zero (and is unseen) rather than 0/0.
+    let unit = DMatrix::from_fn(r, r, |i, c| {
+        if norms[c] > 0.0 {
+            r_b[(i, c)] / norms[c]
+        } else {
+            0.0
+        }
+    });
+    let condition = if unit.iter().all(|v| v.is_finite()) {
+        let singular = unit.singular_values();
+        if singular.min() > 0.0 {
+            singular.max() / singular.min()
+        } else {
+            f64::INFINITY
+        }
+    } else {
+        f64::INFINITY
+    };
     let seen = structure::independent_columns(&unit, DATA_TOLERANCE);
     if seen.len() < r {
         return Err(IdentifyError::Unseen {

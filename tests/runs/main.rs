@@ -9,6 +9,7 @@ mod cli;
 mod dhat;
 mod fourier;
 mod fuzz_inputs;
+mod identification;
 mod paper_reproduction;
 mod report;
 mod result_sets;

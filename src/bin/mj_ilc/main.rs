@@ -18,6 +18,7 @@ mod bench_sweep;
 mod chain;
 mod conditions;
 mod defaults;
+mod excite;
 mod failure;
 mod flag_values;
 mod identify;
@@ -127,6 +128,12 @@ enum Command {
     /// (identified.xml, usable as nominal.model), and the fit per joint on every log and a
     /// held-out one, beside the nominal file's (identification.json)
     Identify(identify::IdentifyArgs),
+    /// Designs an excitation for identification: a periodic Fourier series per joint that
+    /// starts and ends at rest, chosen for the condition number of the base regressor inside
+    /// the joint ranges and the velocity and torque limits; written as a scenario that runs it
+    /// (mj_ilc --config FILE --log-dir DIR writes the logs identify reads)
+    #[command(allow_negative_numbers = true)]
+    Excite(excite::ExciteArgs),
     /// Prints the JSON Schema (draft 2020-12) of a scenario file, for an editor to check them.
     ///
     /// The schema is generated from the types the reader parses into: every key, its type,
@@ -212,6 +219,7 @@ fn main() -> ExitCode {
         Some(Command::Init(args)) => init::init(args),
         Some(Command::Schema(args)) => schema::schema(args),
         Some(Command::Identify(args)) => identify::identify(args),
+        Some(Command::Excite(args)) => excite::excite(args),
         Some(Command::Sweep(args)) => sweep::sweep(args),
         Some(Command::Trial(args)) => trial::trial(args),
         Some(Command::Learn(args)) => trial::learn(args),
