@@ -125,10 +125,10 @@ fn parameters_of(
     if let Some(j) = jac.as_deref_mut() {
         j.fill(0.0);
     }
-    for l in 0..n {
+    for (l, delta) in deltas.iter().enumerate() {
         let (b, u) = (PER_JOINT * l, UNKNOWNS * l);
         let lf = Matrix4::from_row_slice(&x.as_slice()[u..u + 16]);
-        let own = link_parameters(&(lf * lf.transpose() + Matrix4::identity() * deltas[l]));
+        let own = link_parameters(&(lf * lf.transpose() + Matrix4::identity() * *delta));
         pi.as_mut_slice()[b..b + LINK_PARAMETERS].copy_from_slice(&own);
         for k in 0..3 {
             pi[b + LINK_PARAMETERS + k] = x[u + 16 + k];

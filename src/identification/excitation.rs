@@ -256,7 +256,7 @@ pub fn excite(
         let mut c: Vec<f64> = (0..dim).map(|_| rng.gen_range(-1.0..1.0)).collect();
         if let Some(s) = fit_limits(&mut c, model, o, limits) {
             let k = criterion(model, &base, &s);
-            if best.as_ref().map_or(true, |b| k < b.2) {
+            if best.as_ref().is_none_or(|b| k < b.2) {
                 best = Some((c, s, k));
             }
         }

@@ -172,7 +172,7 @@ fn rows(
                 format!("more than the scenario's {samples} samples"),
             ));
         }
-        let row = parse_row(line, columns).map_err(|what| bad(Some(at), what))?;
+        let row = parse_row(path, at, line, columns)?;
         let t = i as f64 * dt;
         if (row[0] - t).abs() > TIME_TOLERANCE * dt {
             return Err(bad(
@@ -333,7 +333,7 @@ pub fn read_measured_log(path: &Path, n: usize) -> Result<MeasuredLog, LogError>
         if line.trim().is_empty() {
             continue;
         }
-        let row = parse_row(line, width).map_err(|what| bad(at, what))?;
+        let row = parse_row(path, at, line, width)?;
         if let Some(prev) = rows.last() {
             let t_prev = prev[0];
             if row[0] <= t_prev {
@@ -390,18 +390,23 @@ pub fn read_measured_log(path: &Path, n: usize) -> Result<MeasuredLog, LogError>
     })
 }
 
-/// One CSV row of `width` finite numbers.
-fn parse_row(line: &str, width: usize) -> Result<Vec<f64>, String> {
+/// Line `at` of `path`, one CSV row of `width` finite numbers.
+fn parse_row(path: &Path, at: usize, line: &str, width: usize) -> Result<Vec<f64>, LogError> {
+    let bad = |what: String| LogError {
+        path: path.to_path_buf(),
+        line: Some(at),
+        what,
+    };
     let row: Vec<f64> = line
         .split(',')
         .map(|f| f.trim().parse::<f64>())
         .collect::<Result<_, _>>()
-        .map_err(|_| "a field that is not a number".to_string())?;
+        .map_err(|_| bad("a field that is not a number".to_string()))?;
     if row.len() != width {
-        return Err(format!("{} fields; the header has {width}", row.len()));
+        return Err(bad(format!("{} fields; the header has {width}", row.len())));
     }
     if let Some(c) = row.iter().position(|v| !v.is_finite()) {
-        return Err(format!("field {} is not a finite number", c + 1));
+        return Err(bad(format!("field {} is not a finite number", c + 1)));
     }
     Ok(row)
 }

@@ -11,6 +11,7 @@ use mj_ilc::scenario::FourierSpec;
 use mj_ilc::studies::identify::nominal_model;
 
 use crate::defaults::with_defaults;
+use crate::flag_values::positive_number;
 use crate::scenario_args::{positive_count, with_flags, ScenarioArgs};
 use crate::{validated, Failure};
 
@@ -29,7 +30,7 @@ pub struct ExciteArgs {
     harmonics: usize,
 
     /// Base frequency f, Hz: the period is 1/f
-    #[arg(long, value_name = "HZ", default_value_t = 0.1)]
+    #[arg(long, value_name = "HZ", default_value_t = 0.1, value_parser = positive_number)]
     base_frequency: f64,
 
     /// Periods in the scenario's horizon
@@ -37,7 +38,7 @@ pub struct ExciteArgs {
     periods: usize,
 
     /// The largest |q̇| of every joint, rad/s
-    #[arg(long, value_name = "RAD_PER_S", default_value_t = 1.0)]
+    #[arg(long, value_name = "RAD_PER_S", default_value_t = 1.0, value_parser = positive_number)]
     max_velocity: f64,
 
     /// The search's seed: another seed gives another excitation (a held-out log)
@@ -48,19 +49,8 @@ pub struct ExciteArgs {
     scenario: ScenarioArgs,
 }
 
-fn positive(name: &str, v: f64) -> Result<f64, Failure> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(Failure::input(format!(
-            "--{name} {v}: expected a finite number > 0"
-        )))
-    }
-}
-
 pub fn excite(args: &ExciteArgs) -> Result<(), Failure> {
-    let f = positive("base-frequency", args.base_frequency)?;
-    let v = positive("max-velocity", args.max_velocity)?;
+    let (f, v) = (args.base_frequency, args.max_velocity);
     let (info, mut model) = nominal_model(&args.model).map_err(Failure::input)?;
     let n = info.dof();
     let limits = Limits {

@@ -9,6 +9,7 @@ use mj_ilc::report::identification::write_identification;
 use mj_ilc::report::trial_log::read_measured_log;
 use mj_ilc::studies::identify::{self, Identified, IdentifyStudyError};
 
+use crate::flag_values::positive_number;
 use crate::{commit, result_set, Failure};
 
 #[derive(Debug, Args)]
@@ -28,23 +29,12 @@ pub struct IdentifyArgs {
     validate: Option<PathBuf>,
 
     /// The width of the Savitzky–Golay window that smooths q, q̇, τ and gives q̈, s
-    #[arg(long, value_name = "S", default_value_t = 0.05, value_parser = window)]
+    #[arg(long, value_name = "S", default_value_t = 0.05, value_parser = positive_number)]
     window: f64,
 
     /// The folder written: identified.xml, identification.json, identified_torque.png/.svg
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-}
-
-fn window(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .parse()
-        .map_err(|_| format!("{s:?} is not a number of seconds"))?;
-    if v.is_finite() && (0.0..=10.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("{s}: expected a window in [0, 10] s"))
-    }
 }
 
 fn read(path: &Path, n: usize) -> Result<LogData, Failure> {

@@ -106,9 +106,7 @@ enum Command {
     /// rendered headless by MuJoCo from the MJCF given.
     #[cfg(feature = "render")]
     Render(render::RenderArgs),
-    /// Prints the chain description of an MJCF arm as JSON (bodies, joints, masses, centres of
-    /// mass, inertia tensors, as MuJoCo compiled them), to use as `nominal.model` without MuJoCo's
-    /// compiler.
+    /// Prints an MJCF arm's chain as JSON (as MuJoCo compiled it), for `nominal.model`.
     Chain(chain::ChainArgs),
     /// Writes the scenario a published arm (MJCF or URDF) runs with, every value explicit: the
     /// start, travel, disturbance and η that `mj_ilc --model FILE` decides for it. `mj_ilc
@@ -122,16 +120,9 @@ enum Command {
     /// One learning step from a trial's log: the next feed-forward, and its account beside it.
     #[command(allow_negative_numbers = true)]
     Learn(trial::LearnArgs),
-    /// Identifies the nominal model from trial logs: the base parameters of the model's chain
-    /// (ten inertial parameters per link, armature, viscous and Coulomb friction per joint) by
-    /// least squares with standard errors, a physically consistent model that fits them
-    /// (identified.xml, usable as nominal.model), and the fit per joint on every log and a
-    /// held-out one, beside the nominal file's (identification.json)
+    /// Identifies the nominal model from trial logs (identified.xml, identification.json)
     Identify(identify::IdentifyArgs),
-    /// Designs an excitation for identification: a periodic Fourier series per joint that
-    /// starts and ends at rest, chosen for the condition number of the base regressor inside
-    /// the joint ranges and the velocity and torque limits; written as a scenario that runs it
-    /// (mj_ilc --config FILE --log-dir DIR writes the logs identify reads)
+    /// Designs an excitation for identify, written as a scenario that runs it
     #[command(allow_negative_numbers = true)]
     Excite(excite::ExciteArgs),
     /// Prints the JSON Schema (draft 2020-12) of a scenario file, for an editor to check them.
