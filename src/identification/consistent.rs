@@ -47,6 +47,8 @@ pub struct Consistent {
     pub steps: usize,
     /// The fit's part of the cost, ‖R T π − z‖².
     pub misfit: f64,
+    /// The whole cost, the pull included.
+    pub cost: f64,
 }
 
 /// The pseudo-inertia of a link's ten parameters.
@@ -156,56 +158,65 @@ fn bounded(k: usize) -> bool {
     k % UNKNOWNS >= 16
 }
 
-/// The consistent parameters nearest the fit `r_t π ≈ z` (`r_t` = R T, r × p), pulled towards
-/// `nominal` (p) as the module says.
-pub fn consistent(r_t: &DMatrix<f64>, z: &DVector<f64>, nominal: &DVector<f64>) -> Consistent {
-    let p = nominal.len();
-    let n = p / PER_JOINT;
-    let m = UNKNOWNS * n;
-    let rows = r_t.nrows();
-    let norms: Vec<f64> = (0..p).map(|c| r_t.column(c).norm()).collect();
-    let seen: Vec<f64> = norms.iter().copied().filter(|v| *v > 0.0).collect();
-    let fill = seen.iter().sum::<f64>() / seen.len().max(1) as f64;
-    let prior: DVector<f64> = DVector::from_iterator(
-        p,
-        norms
-            .iter()
-            .map(|c| PRIOR_WEIGHT.sqrt() * if *c > 0.0 { *c } else { fill.max(1.0) }),
-    );
-    let link = |l: usize| &nominal.as_slice()[PER_JOINT * l..PER_JOINT * l + LINK_PARAMETERS];
-    let deltas: Vec<f64> = (0..n).map(|l| margin(link(l))).collect();
-    let mut x = DVector::zeros(m);
-    for l in 0..n {
-        let f = start_factor(link(l), deltas[l]);
-        for k in 0..16 {
-            x[UNKNOWNS * l + k] = f[(k / 4, k % 4)];
-        }
-        for k in 0..3 {
-            x[UNKNOWNS * l + 16 + k] = nominal[PER_JOINT * l + LINK_PARAMETERS + k].max(0.0);
-        }
+/// The problem of [`consistent`]: the compressed fit, the pull and the margins.
+struct Problem<'a> {
+    r_t: &'a DMatrix<f64>,
+    z: &'a DVector<f64>,
+    nominal: &'a DVector<f64>,
+    /// √ε cᵢ per parameter.
+    prior: DVector<f64>,
+    /// δ per link.
+    deltas: Vec<f64>,
+}
+
+impl Problem<'_> {
+    fn joints(&self) -> usize {
+        self.deltas.len()
     }
-    let residual = |pi: &DVector<f64>| {
-        let mut f = DVector::zeros(rows + p);
-        f.rows_mut(0, rows).copy_from(&(r_t * pi - z));
-        f.rows_mut(rows, p)
-            .copy_from(&prior.component_mul(&(pi - nominal)));
-        f
-    };
-    let mut dpi = DMatrix::zeros(p, m);
-    let mut pi = parameters_of(&x, &deltas, Some(&mut dpi));
-    let mut f = residual(&pi);
-    let mut cost = f.norm_squared();
-    let (mut mu, mut steps, mut quiet) = (1e-3, 0, 0);
-    while steps < MAX_STEPS && quiet < 8 {
-        steps += 1;
-        let mut g = DMatrix::zeros(rows + p, m);
-        g.rows_mut(0, rows).copy_from(&(r_t * &dpi));
-        for i in 0..p {
-            for c in 0..m {
-                g[(rows + i, c)] = prior[i] * dpi[(i, c)];
+
+    /// The unknowns of the parameters `pi`.
+    fn unknowns_of(&self, pi: &DVector<f64>) -> DVector<f64> {
+        let mut x = DVector::zeros(UNKNOWNS * self.joints());
+        for (l, delta) in self.deltas.iter().enumerate() {
+            let b = PER_JOINT * l;
+            let f = start_factor(&pi.as_slice()[b..b + LINK_PARAMETERS], *delta);
+            for k in 0..16 {
+                x[UNKNOWNS * l + k] = f[(k / 4, k % 4)];
+            }
+            for k in 0..3 {
+                x[UNKNOWNS * l + 16 + k] = pi[b + LINK_PARAMETERS + k].max(0.0);
             }
         }
-        let mut gtf = g.transpose() * &f;
+        x
+    }
+
+    /// The fit's residual, then the pull's.
+    fn residual(&self, pi: &DVector<f64>) -> DVector<f64> {
+        let (rows, p) = (self.r_t.nrows(), pi.len());
+        let mut f = DVector::zeros(rows + p);
+        f.rows_mut(0, rows).copy_from(&(self.r_t * pi - self.z));
+        f.rows_mut(rows, p)
+            .copy_from(&self.prior.component_mul(&(pi - self.nominal)));
+        f
+    }
+
+    /// The step's system (GᵀG + μ D, Gᵀf) at the unknowns `x` with dπ/dx `dpi`.
+    fn system(
+        &self,
+        x: &DVector<f64>,
+        dpi: &DMatrix<f64>,
+        f: &DVector<f64>,
+        mu: f64,
+    ) -> (DMatrix<f64>, DVector<f64>) {
+        let (rows, p, m) = (self.r_t.nrows(), self.nominal.len(), x.len());
+        let mut g = DMatrix::zeros(rows + p, m);
+        g.rows_mut(0, rows).copy_from(&(self.r_t * dpi));
+        for i in 0..p {
+            for c in 0..m {
+                g[(rows + i, c)] = self.prior[i] * dpi[(i, c)];
+            }
+        }
+        let mut gtf = g.transpose() * f;
         // A bound unknown the fit would push below 0 stays there: its column leaves the step.
         for k in 0..m {
             if bounded(k) && x[k] <= 0.0 && gtf[k] > 0.0 {
@@ -221,40 +232,111 @@ pub fn consistent(r_t: &DMatrix<f64>, z: &DVector<f64>, nominal: &DVector<f64>) 
         for i in 0..m {
             a[(i, i)] += mu * gtg[(i, i)].max(floor) + if gtg[(i, i)] == 0.0 { 1.0 } else { 0.0 };
         }
-        let Some(chol) = a.cholesky() else {
-            mu *= 10.0;
-            continue;
-        };
-        let mut trial = &x - chol.solve(&gtf);
-        for k in (0..m).filter(|k| bounded(*k)) {
-            trial[k] = trial[k].max(0.0);
-        }
-        let trial_pi = parameters_of(&trial, &deltas, None);
-        let trial_f = residual(&trial_pi);
-        let trial_cost = trial_f.norm_squared();
-        if trial_cost.is_finite() && trial_cost < cost {
-            quiet = if cost - trial_cost <= 1e-12 * cost {
-                quiet + 1
-            } else {
-                0
+        (a, gtf)
+    }
+
+    /// Levenberg–Marquardt from the nominal parameters; with `canonicalise`, each factor is
+    /// brought back to its Cholesky form after every step.
+    fn descend(&self, canonicalise: bool) -> Consistent {
+        let (n, rows) = (self.joints(), self.r_t.nrows());
+        let mut x = self.unknowns_of(self.nominal);
+        let mut dpi = DMatrix::zeros(self.nominal.len(), x.len());
+        let mut pi = parameters_of(&x, &self.deltas, Some(&mut dpi));
+        let mut f = self.residual(&pi);
+        let mut cost = f.norm_squared();
+        let (mut mu, mut steps, mut quiet) = (1e-3, 0, 0);
+        while steps < MAX_STEPS && quiet < 8 {
+            steps += 1;
+            let (a, gtf) = self.system(&x, &dpi, &f, mu);
+            let Some(chol) = a.cholesky() else {
+                mu *= 10.0;
+                continue;
             };
-            x = trial;
-            pi = parameters_of(&x, &deltas, Some(&mut dpi));
-            f = trial_f;
-            cost = trial_cost;
-            mu = (mu / 3.0).max(1e-12);
-        } else {
-            mu *= 4.0;
-            if mu > 1e12 {
-                break;
+            let mut trial = &x - chol.solve(&gtf);
+            for k in (0..trial.len()).filter(|k| bounded(*k)) {
+                trial[k] = trial[k].max(0.0);
+            }
+            let trial_f = self.residual(&parameters_of(&trial, &self.deltas, None));
+            let trial_cost = trial_f.norm_squared();
+            if trial_cost.is_finite() && trial_cost < cost {
+                quiet = if cost - trial_cost <= 1e-10 * cost {
+                    quiet + 1
+                } else {
+                    0
+                };
+                x = trial;
+                if canonicalise {
+                    canonical(&mut x, n);
+                }
+                pi = parameters_of(&x, &self.deltas, Some(&mut dpi));
+                (f, cost) = (trial_f, trial_cost);
+                mu = (mu / 3.0).max(1e-12);
+            } else {
+                mu *= 4.0;
+                if mu > 1e12 {
+                    break;
+                }
             }
         }
+        Consistent {
+            misfit: f.rows(0, rows).norm_squared(),
+            cost,
+            parameters: pi,
+            steps,
+        }
     }
-    let misfit = f.rows(0, rows).norm_squared();
-    Consistent {
-        parameters: pi,
-        steps,
-        misfit,
+}
+
+/// The consistent parameters nearest the fit `r_t π ≈ z` (`r_t` = R T, r × p), pulled towards
+/// `nominal` (p) as the module says.
+pub fn consistent(r_t: &DMatrix<f64>, z: &DVector<f64>, nominal: &DVector<f64>) -> Consistent {
+    let p = nominal.len();
+    let norms: Vec<f64> = (0..p).map(|c| r_t.column(c).norm()).collect();
+    let seen: Vec<f64> = norms.iter().copied().filter(|v| *v > 0.0).collect();
+    let fill = seen.iter().sum::<f64>() / seen.len().max(1) as f64;
+    let prior = DVector::from_iterator(
+        p,
+        norms
+            .iter()
+            .map(|c| PRIOR_WEIGHT.sqrt() * if *c > 0.0 { *c } else { fill.max(1.0) }),
+    );
+    let deltas = (0..p / PER_JOINT)
+        .map(|l| margin(&nominal.as_slice()[PER_JOINT * l..PER_JOINT * l + LINK_PARAMETERS]))
+        .collect();
+    let problem = Problem {
+        r_t,
+        z,
+        nominal,
+        prior,
+        deltas,
+    };
+    // Twice from the same start, the better kept: with the factors free, which reaches a truth
+    // on the boundary (a point mass) but crawls where the best consistent model sits on it
+    // only for want of a better one (a friction the model cannot express); and with each
+    // factor brought back to the Cholesky one after every step, which is the other way round.
+    let (free, cholesky) = (problem.descend(false), problem.descend(true));
+    let steps = free.steps + cholesky.steps;
+    let mut best = if cholesky.cost < free.cost {
+        cholesky
+    } else {
+        free
+    };
+    best.steps = steps;
+    best
+}
+
+/// Each link's factor replaced by the Cholesky factor of L Lᵀ: the same parameters, with the
+/// factor's six redundant directions (L Q for any rotation Q) brought back to one place.
+fn canonical(x: &mut DVector<f64>, n: usize) {
+    for l in 0..n {
+        let u = UNKNOWNS * l;
+        let lf = Matrix4::from_row_slice(&x.as_slice()[u..u + 16]);
+        if let Some(c) = (lf * lf.transpose()).cholesky() {
+            let c = c.l();
+            for k in 0..16 {
+                x[u + k] = c[(k / 4, k % 4)];
+            }
+        }
     }
 }
 
