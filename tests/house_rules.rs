@@ -27,6 +27,7 @@ const PARTS: &[(&str, &str)] = &[
     ("src/scenario/", "scenario"),
     ("src/experiment/", "experiment"),
     ("src/analysis/", "analysis"),
+    ("src/identification/", "identification"),
     ("src/studies/", "studies"),
     ("src/sweep/", "sweep"),
     ("src/report/", "report"),
@@ -66,6 +67,17 @@ const NEVER: &[(&str, &str, &str)] = &[
         "the loop takes pieces, not a scenario",
     ),
     ("mujoco", "control", "the bindings know nothing of control"),
+    (
+        "identification",
+        "mujoco",
+        "identification is mathematics on the nominal model",
+    ),
+    ("identification", "plant", "identification knows no plant"),
+    (
+        "identification",
+        "report",
+        "identification returns data; the report writes it",
+    ),
     ("cli", "mujoco", "the binary goes through the library"),
     (
         "scenario",

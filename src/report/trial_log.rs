@@ -231,19 +231,7 @@ pub fn read_trial_log(
     let (h, with_dq) = log_header(path, &text, n, output)?;
     let width = if with_dq { 3 * n + 1 } else { 2 * n + 1 };
     let rows = rows(path, &text, width, dt, samples, h)?;
-    let column = |offset: usize| DMatrix::from_fn(n, samples, |j, i| rows[i][offset + j]);
-    let q = column(1);
-    let (qd, tau) = if with_dq {
-        (column(1 + n), column(1 + 2 * n))
-    } else {
-        (derived_velocity(&q, dt), column(1 + n))
-    };
-    Ok(TrialLog {
-        q,
-        qd,
-        tau,
-        qd_derived: !with_dq,
-    })
+    Ok(log_of_rows(&rows, n, dt, with_dq))
 }
 
 /// Where the data of the log `text` of `n` joints begin (the header's line, from 1), and
@@ -282,6 +270,23 @@ fn log_header(
         ));
     }
     Ok((h + 1, with_dq))
+}
+
+/// The log of `rows` (t, q, [q̇,] τ) of `n` joints at `dt`, q̇ derived from q without `with_dq`.
+fn log_of_rows(rows: &[Vec<f64>], n: usize, dt: f64, with_dq: bool) -> TrialLog {
+    let column = |offset: usize| DMatrix::from_fn(n, rows.len(), |j, i| rows[i][offset + j]);
+    let q = column(1);
+    let (qd, tau) = if with_dq {
+        (column(1 + n), column(1 + 2 * n))
+    } else {
+        (derived_velocity(&q, dt), column(1 + n))
+    };
+    TrialLog {
+        q,
+        qd,
+        tau,
+        qd_derived: !with_dq,
+    }
 }
 
 /// q̇ from q by central differences, one-sided at the ends.
@@ -371,21 +376,8 @@ pub fn read_measured_log(path: &Path, n: usize) -> Result<MeasuredLog, LogError>
             format!("{} samples; a log needs at least 3", rows.len()),
         ));
     }
-    let samples = rows.len();
-    let column = |offset: usize| DMatrix::from_fn(n, samples, |j, i| rows[i][offset + j]);
-    let q = column(1);
-    let (qd, tau) = if with_dq {
-        (column(1 + n), column(1 + 2 * n))
-    } else {
-        (derived_velocity(&q, dt), column(1 + n))
-    };
     Ok(MeasuredLog {
-        log: TrialLog {
-            q,
-            qd,
-            tau,
-            qd_derived: !with_dq,
-        },
+        log: log_of_rows(&rows, n, dt, with_dq),
         dt,
     })
 }
