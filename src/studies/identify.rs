@@ -35,9 +35,18 @@ pub enum IdentifyStudyError {
         /// Its period.
         first_dt: f64,
     },
-    /// The logs cannot identify the model.
+    /// A log is too short for the filter.
     #[error(transparent)]
     Identify(#[from] IdentifyError),
+    /// The logs together cannot identify the model.
+    #[error("{logs}: {source}")]
+    Logs {
+        /// The logs, comma-separated.
+        logs: String,
+        /// Why.
+        #[source]
+        source: IdentifyError,
+    },
     /// The identified model is not one MuJoCo accepts (a defect: the parameters are consistent
     /// by construction).
     #[error("the identified model does not load: {0}")]
@@ -136,7 +145,16 @@ pub fn identify(
     }
     let samples = identification::equations(data, window)?;
     let held_samples = identification::equations(held.as_slice(), window)?;
-    let result = identification::identify(&mut model, &samples, &joints)?;
+    let result = identification::identify(&mut model, &samples, &joints).map_err(|source| {
+        IdentifyStudyError::Logs {
+            logs: data
+                .iter()
+                .map(|d| d.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            source,
+        }
+    })?;
     let mut least = DVector::zeros(PER_JOINT * n);
     for (i, &c) in result.base.kept.iter().enumerate() {
         least[c] = result.estimate[i];

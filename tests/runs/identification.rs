@@ -241,7 +241,13 @@ fn bad_logs_are_refused() {
             format!("{header}0,0,0,0,0,1,1\n0.001,0,0,0,0,1,1\n0.002,0,0,0,0,1,1\n"),
             "window",
         ),
-        ("still.csv", format!("{header}{still}"), "cannot see"),
+        // Standing still at one pose, the two torques see two combinations (gravity's), so 9
+        // of the 11 base parameters are unseen, and the message lists them.
+        (
+            "still.csv",
+            format!("{header}{still}"),
+            "cannot see 9 of the 11 base parameters",
+        ),
     ];
     for (name, text, what) in cases {
         std::fs::write(dir.path().join(name), text).unwrap();
@@ -260,9 +266,7 @@ fn bad_logs_are_refused() {
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(what), "{name}: {err}");
-        if name != "still.csv" {
-            assert!(err.contains(name), "{name}: {err}");
-        }
+        assert!(err.contains(name), "{name}: {err}");
         assert!(!dir.path().join("out").exists(), "{name}: out written");
     }
 }
