@@ -6,14 +6,13 @@ use std::path::PathBuf;
 use clap::Args;
 
 use mj_ilc::identification::excitation::{self, Limits, Options};
-use mj_ilc::report;
 use mj_ilc::scenario::FourierSpec;
 use mj_ilc::studies::identify::nominal_model;
 
-use crate::defaults::with_defaults;
 use crate::flag_values::positive_number;
+use crate::init::write_explicit;
 use crate::scenario_args::{positive_count, with_flags, ScenarioArgs};
-use crate::{validated, Failure};
+use crate::Failure;
 
 #[derive(Debug, Args)]
 pub struct ExciteArgs {
@@ -82,13 +81,7 @@ pub fn excite(args: &ExciteArgs) -> Result<(), Failure> {
     if args.scenario.iterations.is_none() {
         scenario.iterations = 1;
     }
-    let scenario = validated(&args.scenario, scenario)?;
-    let arm = scenario.load_plant().map_err(Failure::input)?;
-    let explicit = with_defaults(&args.scenario, scenario, arm.info(), true)?;
-    explicit
-        .plan(arm.info())
-        .map_err(|e| Failure::input(format!("{}: {e}", args.out.display())))?;
-    report::write_json(&args.out, &*explicit).map_err(Failure::output)?;
+    let (explicit, _) = write_explicit(&args.scenario, scenario, &args.model, &args.out)?;
     outln!(
         "excite: condition number {:.4e} (best random series {:.4e}); {} harmonics at {} Hz, {} s",
         found.condition_number,

@@ -43,19 +43,30 @@ pub fn init(args: &InitArgs) -> Result<(), Failure> {
             *p = abs;
         }
     }
-    let scenario = validated(&args.scenario, scenario)?;
-    let arm = scenario.load_plant().map_err(Failure::input)?;
-    let explicit = with_defaults(&args.scenario, scenario, arm.info(), true)?;
-    // Planned once, so a scenario that would be refused is not written.
-    explicit
-        .plan(arm.info())
-        .map_err(|e| Failure::input(format!("{}: {e}", args.model.display())))?;
-    report::write_json(&args.out, &*explicit).map_err(Failure::output)?;
+    let (_, dof) = write_explicit(&args.scenario, scenario, &args.model, &args.out)?;
     errln!(
-        "wrote {} ({} joints; run it with mj_ilc --config {})",
+        "wrote {} ({dof} joints; run it with mj_ilc --config {})",
         args.out.display(),
-        arm.info().dof(),
         args.out.display()
     );
     Ok(())
+}
+
+/// Writes `scenario` at `out` with every value explicit (the arm's defaults decided), once it
+/// has been planned on its plant (so a scenario that would be refused is not written; `model`
+/// names the arm in that refusal); returns it and the arm's joint count.
+pub fn write_explicit(
+    flags: &ScenarioArgs,
+    scenario: mj_ilc::scenario::Scenario,
+    model: &std::path::Path,
+    out: &std::path::Path,
+) -> Result<(mj_ilc::scenario::ValidScenario, usize), Failure> {
+    let scenario = validated(flags, scenario)?;
+    let arm = scenario.load_plant().map_err(Failure::input)?;
+    let explicit = with_defaults(flags, scenario, arm.info(), true)?;
+    explicit
+        .plan(arm.info())
+        .map_err(|e| Failure::input(format!("{}: {e}", model.display())))?;
+    report::write_json(out, &*explicit).map_err(Failure::output)?;
+    Ok((explicit, arm.info().dof()))
 }
