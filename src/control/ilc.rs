@@ -184,6 +184,18 @@ impl DobIlc {
         self
     }
 
+    /// The same controller with `law` in place of its learning law (a law given in code, or
+    /// written in another language); the learner's options and d̂ are kept.
+    pub fn with_law(mut self, law: Box<dyn LearningLaw>) -> Self {
+        self.learner.set_law(law);
+        self
+    }
+
+    /// Where the feed-forward comes from.
+    pub fn feedforward(&self) -> Feedforward {
+        self.feedforward
+    }
+
     /// Whether the output is a position reference ([`DobIlc::with_reference_output`]).
     pub fn outputs_reference(&self) -> bool {
         self.command.reference.is_some()

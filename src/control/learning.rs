@@ -108,6 +108,15 @@ pub trait LearningLaw: Send + std::fmt::Debug {
         true
     }
 
+    /// `true` for a law whose [`update`](LearningLaw::update) writes the next d̂ itself into
+    /// `delta` rather than a correction: the learner then takes it as it is (no lead, no
+    /// forgetting, no conditional integration: the law makes its own) and only the Q-filter and
+    /// the clip to the limits ([`AntiWindup::Clip`]) are applied to it. `false`, the default, for
+    /// a law of corrections.
+    fn writes_estimate(&self) -> bool {
+        false
+    }
+
     /// What the law carries from one update to the next besides d̂ (which the learner holds),
     /// as plain data; `None`, the default, for a law whose update depends on nothing but the
     /// record and d̂. A learning step made from files keeps it beside its output, and the next
@@ -125,6 +134,20 @@ pub trait LearningLaw: Send + std::fmt::Debug {
     fn restore(&mut self, carried: &serde_json::Value) -> Result<(), LearningError> {
         let _ = carried;
         Err(LearningError::new(NothingCarried))
+    }
+}
+
+/// The error a law returns (in a [`LearningError`]) to stop the run rather than skip the update:
+/// the loop then ends with [`crate::experiment::LoopError::Stopped`] (a law written in another
+/// language whose code raised an error, say).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct StopRun(pub String);
+
+impl LearningError {
+    /// The [`StopRun`] this error carries, if the law asked the run to stop.
+    pub fn stop(&self) -> Option<&StopRun> {
+        self.0.downcast_ref::<StopRun>()
     }
 }
 
@@ -217,6 +240,11 @@ impl Learner {
         true
     }
 
+    /// Puts `law` in place of the law.
+    pub(super) fn set_law(&mut self, law: Box<dyn LearningLaw>) {
+        self.law = law;
+    }
+
     /// Learns without regard to torque limits (a controller whose output is a reference).
     pub(super) fn drop_limits(&mut self) {
         self.limits = None;
@@ -253,6 +281,17 @@ impl Learner {
             dhat: &self.dhat,
         };
         let learned = self.law.update(&input, model, &mut self.corrections)?;
+        if self.law.writes_estimate() {
+            self.dhat.copy_from(&self.corrections);
+        } else {
+            self.add_corrections();
+        }
+        self.filter_and_clip();
+        Ok(learned)
+    }
+
+    /// d̂ ← (1 − forgetting) d̂ + Δ(shifted by the lead), Δ frozen into a limit if asked.
+    fn add_corrections(&mut self) {
         let samples = self.dhat.ncols();
         let keep = 1.0 - self.options.forgetting;
         for i in 0..samples {
@@ -278,6 +317,10 @@ impl Learner {
                 self.dhat[(j, i)] = self.dhat[(j, i)] * keep + self.delta[j];
             }
         }
+    }
+
+    /// The Q-filter on the updated d̂, then the clip to the limits if asked.
+    fn filter_and_clip(&mut self) {
         if let Some(f) = &self.filter {
             f.apply(&mut self.dhat);
         }
@@ -294,7 +337,6 @@ impl Learner {
                 }
             }
         }
-        Ok(learned)
     }
 }
 
@@ -370,6 +412,55 @@ mod tests {
         set(&mut law.record_mut().ed, 0, [0.0, 0.0]);
         law.update(&mut TwoLinkArm::PAPER.clone()).unwrap();
         assert_eq!(col(&law, 0), [2.25, 4.5]);
+    }
+
+    /// A law that writes the next d̂ itself: it is taken as written, neither shifted by the
+    /// lead nor scaled by the forgetting.
+    #[derive(Debug)]
+    struct Writes([f64; 2]);
+
+    impl LearningLaw for Writes {
+        fn update(
+            &mut self,
+            _: &UpdateInput<'_>,
+            _: &mut dyn NominalModel,
+            next: &mut DMatrix<f64>,
+        ) -> Result<Learned, LearningError> {
+            for i in 0..next.ncols() {
+                set(next, i, [self.0[0] * i as f64, self.0[1]]);
+            }
+            Ok(Learned::default())
+        }
+
+        fn writes_estimate(&self) -> bool {
+            true
+        }
+    }
+
+    #[test]
+    fn a_law_that_writes_the_estimate_is_taken_as_written() {
+        let options = LearningOptions {
+            lead_samples: 1,
+            forgetting: 0.5,
+            ..LearningOptions::default()
+        };
+        let mut l = learner(Box::new(Writes([1.0, -2.0])), options, 3);
+        l.update(&mut TwoLinkArm::PAPER.clone()).unwrap();
+        l.update(&mut TwoLinkArm::PAPER.clone()).unwrap();
+        assert_eq!(
+            [col(&l, 0), col(&l, 1), col(&l, 2)],
+            [[0.0, -2.0], [1.0, -2.0], [2.0, -2.0]]
+        );
+    }
+
+    /// A law's [`StopRun`] is told apart from an update that failed.
+    #[test]
+    fn stop_run_is_recognised() {
+        assert_eq!(
+            LearningError::new(StopRun("raised".into())).stop(),
+            Some(&StopRun("raised".into()))
+        );
+        assert_eq!(LearningError::new(NothingCarried).stop(), None);
     }
 
     /// The baselines never learn.

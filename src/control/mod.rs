@@ -21,7 +21,7 @@ pub use laws::{
     NormOptimalCarry, NormOptimalError, NormOptimalLaw, NormOptimalWeights, PaperLaw, SolveReport,
 };
 pub use learning::{
-    Learned, Learner, LearningError, LearningLaw, LearningOptions, NothingCarried, Record,
+    Learned, Learner, LearningError, LearningLaw, LearningOptions, NothingCarried, Record, StopRun,
     UpdateInput,
 };
 pub use limits::{AntiWindup, LimitsError, Saturation, TorqueLimits};

@@ -82,6 +82,15 @@ pub enum LoopError {
     /// The plant stopped answering; what ran is not a result.
     #[error("{0}")]
     Lost(#[from] PlantLost),
+    /// The learning law stopped the run after iteration `k` ([`crate::control::StopRun`]); what
+    /// ran is not a result.
+    #[error("the learning law stopped the run after iteration {k}: {reason}")]
+    Stopped {
+        /// The iteration whose record the law could not learn from.
+        k: usize,
+        /// What the law said.
+        reason: String,
+    },
 }
 
 /// What the loop needs besides the plant and the controller.
@@ -191,7 +200,14 @@ pub fn run(
                 learning,
             });
         }
-        learning.record(k, controller.end_iteration());
+        let update = controller.end_iteration();
+        if let Some(stop) = update.as_ref().err().and_then(|e| e.stop()) {
+            return Err(LoopError::Stopped {
+                k,
+                reason: stop.0.clone(),
+            });
+        }
+        learning.record(k, update);
     }
     Ok(RunOutcome {
         iterations,

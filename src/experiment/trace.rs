@@ -54,6 +54,12 @@ impl JointSeries {
         &self.data[i * self.n..(i + 1) * self.n]
     }
 
+    /// Every sample in order, flat: sample i is `[i * n .. (i + 1) * n]` (a row-major
+    /// samples × n array).
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
     /// Every sample in order.
     pub fn iter(&self) -> std::slice::ChunksExact<'_, f64> {
         self.data.chunks_exact(self.n.max(1))

@@ -24,6 +24,7 @@ mod per_joint;
 mod schema;
 pub mod spec;
 pub mod validate;
+mod values;
 
 pub use crate::control::AntiWindup;
 pub use build::{BuildError, RunPlan};
@@ -38,5 +39,7 @@ pub use spec::{
     Scenario, TrajectorySpec, MAX_ITERATIONS, MAX_SAMPLES, PAPER_GAINS,
 };
 pub use validate::ValidScenario;
+pub use values::ValuesError;
 
 pub(crate) use file::{from_value, has_key, resolve_model_paths, scenario_value};
+pub(crate) use values::{set_path, validated};

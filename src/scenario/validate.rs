@@ -81,6 +81,42 @@ impl ValidScenario {
         change(&mut s);
         s.validate()
     }
+
+    /// A copy whose plant and nominal model paths are absolute (those that exist), so that the
+    /// scenario written into a result re-runs from any folder.
+    ///
+    /// # Errors
+    /// As [`ValidScenario::with`] (the paths alone change, so in practice none).
+    pub fn with_absolute_model_paths(&self) -> Result<ValidScenario, InvalidValue> {
+        self.with(|s| {
+            for p in [&mut s.plant.model, &mut s.nominal.model]
+                .into_iter()
+                .flatten()
+            {
+                if let Ok(abs) = std::fs::canonicalize(&*p) {
+                    *p = abs;
+                }
+            }
+        })
+    }
+
+    /// How a run of this scenario is named in figure titles and the report page: the file it
+    /// came from (`config`, or the paper's scenario) and the plant.
+    pub fn run_label(&self, config: Option<&std::path::Path>) -> String {
+        let file_name = |p: &std::path::Path| {
+            p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            )
+        };
+        let scenario_name = config.map_or_else(|| "paper's scenario".to_string(), file_name);
+        let plant = match (&self.plant.socket, &self.plant.model) {
+            (Some(address), _) => address.to_string(),
+            (None, Some(p)) => file_name(p),
+            (None, None) => "built-in two_link.xml".to_string(),
+        };
+        format!("{scenario_name}, plant {plant}")
+    }
 }
 
 /// Most joints `plant.joints` may name (far beyond any arm).

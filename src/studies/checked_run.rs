@@ -30,6 +30,14 @@ pub enum RunError {
     /// The plant stopped answering mid-run (a plant in another process): the run failed.
     #[error("{0}")]
     Lost(#[from] crate::plant::PlantLost),
+    /// The learning law stopped the run ([`LoopError::Stopped`]).
+    #[error("the learning law stopped the run after iteration {k}: {reason}")]
+    Stopped {
+        /// The iteration whose record the law could not learn from.
+        k: usize,
+        /// What the law said.
+        reason: String,
+    },
 }
 
 impl From<LoopError> for RunError {
@@ -37,6 +45,7 @@ impl From<LoopError> for RunError {
         match e {
             LoopError::Setup(e) => RunError::Setup(e),
             LoopError::Lost(e) => RunError::Lost(e),
+            LoopError::Stopped { k, reason } => RunError::Stopped { k, reason },
         }
     }
 }

@@ -352,17 +352,11 @@ fn build_case(
                 *p = dir.join(p.as_str()).to_string_lossy().into_owned();
             }
         }
-        if let Some(at) = set_path(&mut doc, key, value) {
+        if let Some(at) = scenario::set_path(&mut doc, key, value) {
             return Err(fail(format!("{at}: holds a value, not an object")));
         }
     }
-    let scenario = scenario::from_value(doc, path, "").map_err(|e| {
-        fail(match e {
-            ScenarioError::Parse { key, message, .. } => format!("{key}: {message}"),
-            ScenarioError::Invalid { invalid, .. } => invalid.to_string(),
-            other => other.to_string(),
-        })
-    })?;
+    let scenario = scenario::validated(doc, path).map_err(|e| fail(e.to_string()))?;
     if values.contains_key(SEEDS) {
         let noisy = scenario
             .noise
@@ -379,30 +373,6 @@ fn build_case(
         values,
         scenario,
     })
-}
-
-/// Sets the dotted `key` of the object `doc` to `value`, creating the objects on the way (a
-/// `null` on the way becomes an object); returns the key path at which a non-object stands, if
-/// one does (and then sets nothing).
-fn set_path(doc: &mut Value, key: &str, value: Value) -> Option<String> {
-    let mut at = doc;
-    let parts: Vec<&str> = key.split('.').collect();
-    for (n, part) in parts.iter().enumerate() {
-        if at.is_null() {
-            *at = Value::Object(Map::new());
-        }
-        let Value::Object(map) = at else {
-            return Some(parts[..n].join("."));
-        };
-        if n + 1 == parts.len() {
-            map.insert((*part).to_string(), value);
-            return None;
-        }
-        at = map
-            .entry((*part).to_string())
-            .or_insert(Value::Object(Map::new()));
-    }
-    None
 }
 
 #[cfg(test)]
@@ -437,19 +407,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn set_path_creates_objects_and_refuses_values_on_the_way() {
-        let mut doc = serde_json::json!({"gains": {"eta": 3.0}, "noise": null});
-        assert_eq!(set_path(&mut doc, "gains.kv", Value::from(10.0)), None);
-        assert_eq!(set_path(&mut doc, "noise.seed", Value::from(4)), None);
-        assert_eq!(doc["gains"]["eta"], 3.0);
-        assert_eq!(doc["gains"]["kv"], 10.0);
-        assert_eq!(doc["noise"]["seed"], 4);
-        assert_eq!(
-            set_path(&mut doc, "gains.eta.x", Value::from(1)),
-            Some("gains.eta".to_string())
-        );
     }
 }

@@ -1,6 +1,6 @@
 //! The main job: one run of the scenario, its table, and every file it writes.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use clap::Args;
@@ -9,7 +9,6 @@ use mj_ilc::control::Controller;
 use mj_ilc::experiment::{self, Status};
 use mj_ilc::report::video::MotionOptions;
 use mj_ilc::report::{self, OutputOptions, RunFiles, Summary, VideoOutcome, VIDEO_FILE};
-use mj_ilc::scenario::{Scenario, ValidScenario};
 use mj_ilc::studies::checked_run::{self, DhatCheck};
 use mj_ilc::studies::compare::CHECKPOINTS;
 
@@ -65,41 +64,6 @@ pub struct RunArgs {
     scenario: ScenarioArgs,
 }
 
-/// Resolves the plant and nominal model paths to absolute ones, so the scenario written back
-/// re-runs from anywhere.
-fn absolute_model_path(s: &mut Scenario) {
-    for p in [&mut s.plant.model, &mut s.nominal.model]
-        .into_iter()
-        .flatten()
-    {
-        if let Ok(abs) = std::fs::canonicalize(&*p) {
-            *p = abs;
-        }
-    }
-}
-
-/// Names the run in figure titles and the report page: the scenario file (or the paper's
-/// scenario) and the plant.
-fn run_label(args: &RunArgs, scenario: &ValidScenario) -> String {
-    let file_name = |p: &Path| {
-        p.file_name().map_or_else(
-            || p.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        )
-    };
-    let scenario_name = args
-        .scenario
-        .config
-        .as_deref()
-        .map_or_else(|| "paper's scenario".to_string(), file_name);
-    let plant = match (&scenario.plant.socket, &scenario.plant.model) {
-        (Some(address), _) => address.to_string(),
-        (None, Some(p)) => file_name(p),
-        (None, None) => "built-in two_link.xml".to_string(),
-    };
-    format!("{scenario_name}, plant {plant}")
-}
-
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let scenario = build_scenario(&args.scenario, args.model.as_deref())?;
     let (scenario, arm) = plant_and_defaults(&args.scenario, scenario)?;
@@ -113,8 +77,10 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         errln!("warning: MuJoCo, loading the model: {w}");
     }
     let mut logs = TrialLogs::new(args.log_dir.as_deref(), scenario.learning.output)?;
-    let label = run_label(args, &scenario);
-    let scenario = scenario.with(absolute_model_path).map_err(Failure::input)?;
+    let label = scenario.run_label(args.scenario.config.as_deref());
+    let scenario = scenario
+        .with_absolute_model_paths()
+        .map_err(Failure::input)?;
     let options = OutputOptions {
         plots: !args.output.no_plots,
         trace_every: args.trace_every,
