@@ -82,6 +82,11 @@ struct Document<'a> {
     fits: Vec<LogEntry<'a>>,
 }
 
+/// The content of `identification.json` for `id`.
+pub fn identification_document(id: &Identified) -> impl Serialize + '_ {
+    document(id)
+}
+
 fn document(id: &Identified) -> Document<'_> {
     let r = &id.result;
     let nominal_base = &r.base.map * &r.nominal;

@@ -300,6 +300,25 @@ fn derived_velocity(q: &DMatrix<f64>, dt: f64) -> DMatrix<f64> {
     })
 }
 
+/// The measured log at `path` of `n` joints ([`read_measured_log`]) as identification takes
+/// it, named by its path.
+///
+/// # Errors
+/// As [`read_measured_log`].
+pub fn read_identification_log(
+    path: &Path,
+    n: usize,
+) -> Result<crate::identification::LogData, LogError> {
+    let m = read_measured_log(path, n)?;
+    Ok(crate::identification::LogData {
+        name: path.display().to_string(),
+        dt: m.dt,
+        q: m.log.q,
+        qd: m.log.qd,
+        tau: m.log.tau,
+    })
+}
+
 /// A measured log of any length, as identification reads it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredLog {

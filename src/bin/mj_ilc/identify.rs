@@ -6,7 +6,7 @@ use clap::Args;
 
 use mj_ilc::identification::LogData;
 use mj_ilc::report::identification::write_identification;
-use mj_ilc::report::trial_log::read_measured_log;
+use mj_ilc::report::trial_log::read_identification_log;
 use mj_ilc::studies::identify::{self, Identified, IdentifyStudyError};
 
 use crate::flag_values::positive_number;
@@ -38,14 +38,7 @@ pub struct IdentifyArgs {
 }
 
 fn read(path: &Path, n: usize) -> Result<LogData, Failure> {
-    let m = read_measured_log(path, n).map_err(Failure::input)?;
-    Ok(LogData {
-        name: path.display().to_string(),
-        dt: m.dt,
-        q: m.log.q,
-        qd: m.log.qd,
-        tau: m.log.tau,
-    })
+    read_identification_log(path, n).map_err(Failure::input)
 }
 
 fn study_failure(e: IdentifyStudyError) -> Failure {
