@@ -103,6 +103,8 @@ const NEVER: &[(&str, &str, &str)] = &[
 const MAX_FILE_LINES: usize = 700;
 /// Largest file of the binary, lines (the binary parses flags and maps exit codes).
 const MAX_BIN_FILE_LINES: usize = 250;
+/// The Python module's crate, held to the binary's rules.
+const PYTHON_SOURCES: &str = "python/src";
 /// Longest function outside unit tests, lines.
 const MAX_FN_LINES: usize = 100;
 
@@ -681,10 +683,12 @@ fn no_import_loop_between_files() {
 fn files_and_functions_stay_short() {
     let mut paths = Vec::new();
     sources(Path::new("src"), &mut paths);
+    sources(Path::new(PYTHON_SOURCES), &mut paths);
     let mut long = Vec::new();
     for path in paths {
         let text = std::fs::read_to_string(root().join(&path)).expect("readable");
-        let limit = if path.starts_with("src/bin") {
+        // The Python module, like the binary, is a front end over the library.
+        let limit = if path.starts_with("src/bin") || path.starts_with(PYTHON_SOURCES) {
             MAX_BIN_FILE_LINES
         } else {
             MAX_FILE_LINES
@@ -734,6 +738,7 @@ fn files_and_functions_stay_short() {
 fn errors_are_types_not_strings() {
     let mut paths = Vec::new();
     sources(Path::new("src"), &mut paths);
+    sources(Path::new(PYTHON_SOURCES), &mut paths);
     let mut found = Vec::new();
     for path in paths {
         let text = std::fs::read_to_string(root().join(&path)).expect("readable");

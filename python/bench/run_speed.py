@@ -9,6 +9,7 @@ at 1 ms on the two-link arm), and each one's ratio to the command line's process
   the figures, index.html);
 - the same without the figures (`--no-plots`);
 - `mj_ilc.run(mj_ilc.Scenario())` in this process (the run and its figures in memory);
+- the same with law (17) written in numpy as `law=` (one Python call per iteration);
 - the same followed by `Result.write(DIR)` (the command line's files, figures included);
 - a fresh Python process that imports mj_ilc and makes the run.
 """
@@ -24,6 +25,13 @@ import time
 import mj_ilc
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
+
+
+class Law17:
+    """Law (17) of the paper's scenario (η = 3, σ = 120), in numpy."""
+
+    def update(self, k, e, de, dhat):
+        return dhat + 3.0 * (de + 120.0 * e)
 
 
 def median_seconds(action, repeats):
@@ -58,6 +66,7 @@ def main():
             ("mj_ilc (the command line's process)", cli()),
             ("mj_ilc --no-plots", cli("--no-plots")),
             ("mj_ilc.run(Scenario())", lambda: mj_ilc.run(scenario)),
+            ("mj_ilc.run(Scenario(), law=Law17())", lambda: mj_ilc.run(scenario, law=Law17())),
             ("mj_ilc.run(Scenario()).write(DIR)", lambda: mj_ilc.run(scenario).write(out / "py")),
             (
                 "python -c 'import mj_ilc; mj_ilc.run(...)'",

@@ -7,6 +7,7 @@
 use pyo3::prelude::*;
 
 mod convert;
+mod failure;
 mod info;
 mod law;
 mod result;

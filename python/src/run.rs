@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use pyo3::exceptions::{PyConnectionError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 
 use ::mj_ilc::analysis::arm_defaults;
@@ -13,23 +13,10 @@ use ::mj_ilc::plant::PlantFactory;
 use ::mj_ilc::scenario::{AntiWindup, ValidScenario};
 use ::mj_ilc::studies::checked_run::{self, DhatCheck};
 
+use crate::failure::Failure;
 use crate::law::PyLaw;
 use crate::result::RunResult;
 use crate::scenario::Scenario;
-
-/// Why a run did not give a result.
-enum Failure {
-    /// The scenario does not fit its plant, or the plant cannot be loaded.
-    Input(String),
-    /// A plant in another process could not be reached or stopped answering.
-    Lost(String),
-    /// The Python law raised: its error is in the law's slot.
-    Law(String),
-}
-
-fn input(e: impl std::fmt::Display) -> Failure {
-    Failure::Input(e.to_string())
-}
 
 /// Runs `scenario` on its plant, as `mj_ilc --config FILE` does: what the scenario leaves
 /// unsaid decided for the arm, the d̂ check at the iterations `dhat_check` names ("sparse",
@@ -70,17 +57,16 @@ pub(crate) fn run(
     let outcome = py.allow_threads(move || run_scenario(s, config, law, trace_every, check));
     let result = match outcome {
         Ok(result) => result,
-        Err(Failure::Input(m)) => return Err(PyValueError::new_err(m)),
-        Err(Failure::Lost(m)) => return Err(PyConnectionError::new_err(m)),
         Err(Failure::Law(m)) => {
             let raised = slot.and_then(|s| s.lock().ok().and_then(|mut e| e.take()));
-            return Err(raised.unwrap_or_else(|| PyRuntimeError::new_err(m)));
+            return Err(raised.unwrap_or_else(|| Failure::Law(m).into()));
         }
+        Err(f) => return Err(f.into()),
     };
     for w in result.warnings() {
         PyErr::warn(
             py,
-            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+            &py.get_type::<PyUserWarning>(),
             &std::ffi::CString::new(w).unwrap_or_default(),
             1,
         )?;
@@ -96,14 +82,16 @@ fn run_scenario(
     trace_every: Option<usize>,
     check: DhatCheck,
 ) -> Result<RunResult, Failure> {
-    let (scenario, arm, decided) = prepare(&scenario).map_err(Failure::Input)?;
-    let mut plan = scenario.plan(arm.info()).map_err(input)?;
+    let (scenario, arm, decided) = prepare(&scenario)?;
+    let mut plan = scenario.plan(arm.info()).map_err(Failure::input)?;
     if let Some(law) = law {
         law_fits(&scenario, plan.controller.feedforward())?;
         plan.controller = plan.controller.with_law(Box::new(law));
     }
     let label = scenario.run_label(config.as_deref());
-    let scenario = scenario.with_absolute_model_paths().map_err(input)?;
+    let scenario = scenario
+        .with_absolute_model_paths()
+        .map_err(Failure::input)?;
     let n = scenario.iterations;
     let mut traces: Vec<(usize, Trace)> = Vec::new();
     let keep = |k: usize, diverged: bool| {
@@ -117,7 +105,7 @@ fn run_scenario(
     .map_err(|e| match e {
         checked_run::RunError::Stopped { .. } => Failure::Law(e.to_string()),
         e if e.is_plant_lost() => Failure::Lost(e.to_string()),
-        e => input(e),
+        e => Failure::input(e),
     })?;
     Ok(RunResult::new(
         scenario,
@@ -138,11 +126,11 @@ pub(crate) type Prepared = (ValidScenario, Arc<dyn PlantFactory>, Vec<(String, S
 ///
 /// # Errors
 /// The plant cannot be loaded, or the defaults cannot be decided for it (the message).
-pub(crate) fn prepare(scenario: &ValidScenario) -> Result<Prepared, String> {
-    let arm = scenario.load_plant().map_err(|e| e.to_string())?;
+pub(crate) fn prepare(scenario: &ValidScenario) -> Result<Prepared, Failure> {
+    let arm = scenario.load_plant().map_err(Failure::input)?;
     let (filled, decided) =
-        arm_defaults::fill(scenario, arm.info(), false).map_err(|e| e.to_string())?;
-    let scenario = filled.validate().map_err(|e| e.to_string())?;
+        arm_defaults::fill(scenario, arm.info(), false).map_err(Failure::input)?;
+    let scenario = filled.validate().map_err(Failure::input)?;
     Ok((scenario, arm, decided.keys))
 }
 

@@ -3,7 +3,6 @@
 
 use std::path::PathBuf;
 
-use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -18,11 +17,12 @@ use ::mj_ilc::studies::lifted::{analyse, predict_norm_optimal, Options};
 use ::mj_ilc::studies::trial::{self, Previous};
 
 use crate::convert::{self, columns, matrix};
+use crate::failure::Failure;
 use crate::run::prepare;
 use crate::scenario::Scenario;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    Failure::input(e).into()
 }
 
 /// Predicts before running, as `mj_ilc lifted` does: law (17)'s iteration map from the lifted
@@ -72,20 +72,17 @@ pub(crate) fn lifted(
             },
             measure,
         };
-        options
-            .predict
-            .check(s.steps())
-            .map_err(|e| e.to_string())?;
+        options.predict.check(s.steps()).map_err(Failure::input)?;
         let json = if matches!(s.learning.law, Law::NormOptimal(_)) {
-            let r = predict_norm_optimal(&s, arm.as_ref(), measure).map_err(|e| e.to_string())?;
+            let r = predict_norm_optimal(&s, arm.as_ref(), measure).map_err(Failure::input)?;
             serde_json::to_value(r)
         } else {
-            let r = analyse(&s, arm.as_ref(), &options).map_err(|e| e.to_string())?;
+            let r = analyse(&s, arm.as_ref(), &options).map_err(Failure::input)?;
             serde_json::to_value(r)
         };
-        json.map_err(|e| e.to_string())
-    });
-    convert::to_py(py, &json.map_err(value_error)?)
+        json.map_err(Failure::output)
+    })?;
+    convert::to_py(py, &json)
 }
 
 /// One learning step, as `mj_ilc learn` makes it from a trial's log: the trial's q and q̇
@@ -111,17 +108,15 @@ pub(crate) fn learn<'py>(
         .map(|c| convert::from_py(c, "carried"))
         .transpose()?;
     let s = scenario.inner.clone();
-    let step = py
-        .allow_threads(|| {
-            let (s, arm, _) = prepare(&s)?;
-            let previous = dhat.as_ref().map(|dhat| Previous {
-                dhat,
-                label: "dhat",
-                carried: carried.as_ref(),
-            });
-            trial::learn(&s, arm.info(), &q, &qd, previous).map_err(|e| e.to_string())
-        })
-        .map_err(value_error)?;
+    let step = py.allow_threads(|| {
+        let (s, arm, _) = prepare(&s)?;
+        let previous = dhat.as_ref().map(|dhat| Previous {
+            dhat,
+            label: "dhat",
+            carried: carried.as_ref(),
+        });
+        trial::learn(&s, arm.info(), &q, &qd, previous).map_err(Failure::input)
+    })?;
     let out = PyDict::new(py);
     let n = step.dhat.nrows();
     out.set_item("dhat", matrix(py, step.dhat.as_slice(), n)?)?;
@@ -158,29 +153,23 @@ pub(crate) fn identify(
         )));
     }
     let json = py.allow_threads(|| {
-        let (info, _) = identification::nominal_model(&model).map_err(|e| e.to_string())?;
+        let (info, _) = identification::nominal_model(&model).map_err(Failure::input)?;
         let n = info.dof();
-        let read = |p: &PathBuf| read_identification_log(p, n).map_err(|e| e.to_string());
+        let read = |p: &PathBuf| read_identification_log(p, n).map_err(Failure::input);
         let logs = logs.iter().map(read).collect::<Result<Vec<_>, _>>()?;
         let held = validate.as_ref().map(read).transpose()?;
         let id = identification::identify(&model, &logs, held, window).map_err(|e| match e {
-            IdentifyStudyError::Written(_) => format!("OSError: {e}"),
-            e => e.to_string(),
+            IdentifyStudyError::Written(_) => Failure::output(e),
+            e => Failure::input(e),
         })?;
         if let Some(out) = &out {
             let written = ResultSet::create(out).and_then(|set| {
                 write_identification(set.dir(), &id)?;
                 set.commit()
             });
-            written.map_err(|e| format!("OSError: {e}"))?;
+            written.map_err(Failure::output)?;
         }
-        serde_json::to_value(identification_document(&id)).map_err(|e| e.to_string())
-    });
-    match json {
-        Ok(json) => convert::to_py(py, &json),
-        Err(m) => match m.strip_prefix("OSError: ") {
-            Some(m) => Err(PyOSError::new_err(m.to_string())),
-            None => Err(value_error(m)),
-        },
-    }
+        serde_json::to_value(identification_document(&id)).map_err(Failure::output)
+    })?;
+    convert::to_py(py, &json)
 }

@@ -84,3 +84,24 @@ def test_a_law_without_update_and_options_it_cannot_take_are_refused():
         with pytest.raises(ValueError, match=key):
             mj_ilc.run(mj_ilc.Scenario().with_values(values), law=keep)
     assert keep.calls == []
+
+
+def test_ctrl_c_ends_a_run_with_a_law_at_its_next_call():
+    import os
+    import signal
+    import threading
+
+    class Counts:
+        calls = []
+
+        def update(self, k, e, de, dhat):
+            self.calls.append(k)
+            return dhat
+
+    law = Counts()
+    # SIGINT 0.1 s into a run of about a second: Python raises KeyboardInterrupt in the law's
+    # next call, which ends the run as any exception does.
+    threading.Timer(0.1, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        mj_ilc.run(mj_ilc.Scenario().with_values({"iterations": 50}), law=law)
+    assert len(law.calls) < 50
