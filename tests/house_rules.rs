@@ -784,6 +784,31 @@ fn errors_are_types_not_strings() {
 }
 
 /// The checker itself: the paths it reads from a made-up file resolve as the compiler would.
+/// The Python module, like the binary, reaches MuJoCo only through the library's layers (a
+/// plant, a report), never its bindings.
+#[test]
+fn the_python_module_goes_through_the_library() {
+    let mut paths = Vec::new();
+    sources(Path::new(PYTHON_SOURCES), &mut paths);
+    assert!(
+        !paths.is_empty(),
+        "{PYTHON_SOURCES} holds the module's sources"
+    );
+    let mut found = Vec::new();
+    for path in paths {
+        let text = std::fs::read_to_string(root().join(&path)).expect("readable");
+        let code: String = code_only(&text).split_whitespace().collect();
+        if code.contains("mj_ilc::mujoco") {
+            found.push(path.display().to_string());
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "imports mj_ilc::mujoco: {}",
+        found.join(", ")
+    );
+}
+
 #[test]
 fn the_checker_reads_uses_and_paths() {
     let code = code_only(

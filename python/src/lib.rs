@@ -26,6 +26,9 @@ fn _mj_ilc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::identify, m)?)?;
     m.add_function(wrap_pyfunction!(convert::_jsonable, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("MUJOCO_VERSION", ::mj_ilc::mujoco::version_string())?;
+    m.add(
+        "MUJOCO_VERSION",
+        ::mj_ilc::report::provenance::mujoco_version(),
+    )?;
     Ok(())
 }

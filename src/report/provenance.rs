@@ -51,6 +51,11 @@ impl Provenance {
     }
 }
 
+/// The MuJoCo library's version string (`mj_versionString()`), as every result records it.
+pub fn mujoco_version() -> String {
+    crate::mujoco::version_string()
+}
+
 fn cpu_model() -> &'static Option<String> {
     static MODEL: OnceLock<Option<String>> = OnceLock::new();
     MODEL.get_or_init(|| {
