@@ -19,36 +19,23 @@ use crate::convert::{self, matrix};
 /// the summary and files the command line writes for the same run.
 #[pyclass(module = "mj_ilc", name = "Result", frozen)]
 pub struct RunResult {
-    scenario: ValidScenario,
-    info: ArmInfo,
-    run: CheckedRun,
-    traces: Vec<(usize, Trace)>,
-    label: String,
-    trace_every: Option<usize>,
-    defaults: Vec<(String, String)>,
+    /// The scenario run, with its arm's defaults and absolute model paths.
+    pub(crate) scenario: ValidScenario,
+    /// The plant's arm.
+    pub(crate) info: ArmInfo,
+    /// The run and its checks.
+    pub(crate) run: CheckedRun,
+    /// The recorded iterations' traces, in order.
+    pub(crate) traces: Vec<(usize, Trace)>,
+    /// How figures name the run.
+    pub(crate) label: String,
+    /// `trace_every` as given.
+    pub(crate) trace_every: Option<usize>,
+    /// The keys decided for the arm, with where each value came from.
+    pub(crate) defaults: Vec<(String, String)>,
 }
 
 impl RunResult {
-    pub(crate) fn new(
-        scenario: ValidScenario,
-        info: ArmInfo,
-        run: CheckedRun,
-        traces: Vec<(usize, Trace)>,
-        label: String,
-        trace_every: Option<usize>,
-        defaults: Vec<(String, String)>,
-    ) -> Self {
-        RunResult {
-            scenario,
-            info,
-            run,
-            traces,
-            label,
-            trace_every,
-            defaults,
-        }
-    }
-
     /// What the run noticed that is not an error, one line each (the command line's stderr).
     pub(crate) fn warnings(&self) -> Vec<String> {
         self.run.warnings.iter().map(ToString::to_string).collect()

@@ -107,15 +107,15 @@ fn run_scenario(
         e if e.is_plant_lost() => Failure::Lost(e.to_string()),
         e => Failure::input(e),
     })?;
-    Ok(RunResult::new(
+    Ok(RunResult {
         scenario,
-        arm.info().clone(),
+        info: arm.info().clone(),
         run,
         traces,
         label,
         trace_every,
-        decided,
-    ))
+        defaults: decided,
+    })
 }
 
 /// A scenario with its arm's defaults, its plant, and the keys decided with where from.
