@@ -29,8 +29,8 @@ impl std::fmt::Debug for PyLaw {
 }
 
 impl PyLaw {
-    /// The law `law`, which must have a callable `update`.
-    pub(crate) fn new(law: &Bound<'_, PyAny>) -> PyResult<Self> {
+    /// The law `law`, which must have a callable `update`; its exception is kept in `error`.
+    pub(crate) fn new(law: &Bound<'_, PyAny>, error: ErrorSlot) -> PyResult<Self> {
         let callable = law
             .getattr("update")
             .map(|u| u.is_callable())
@@ -45,13 +45,8 @@ impl PyLaw {
         Ok(PyLaw {
             law: law.clone().unbind(),
             k: 0,
-            error: Arc::default(),
+            error,
         })
-    }
-
-    /// Where the Python error of a failed update is kept.
-    pub(crate) fn error_slot(&self) -> ErrorSlot {
-        Arc::clone(&self.error)
     }
 
     /// Calls `update` with the record of iteration `self.k` and writes what it returns into
@@ -106,5 +101,60 @@ impl LearningLaw for PyLaw {
 
     fn writes_estimate(&self) -> bool {
         true
+    }
+}
+
+/// The scenario's own law, with Python's signals checked before each update: a Ctrl-C (a
+/// notebook's interrupt) ends a run without a Python law at the end of the iteration it falls
+/// in, as `KeyboardInterrupt`.
+pub(crate) struct Interruptible {
+    inner: Box<dyn LearningLaw>,
+    error: ErrorSlot,
+}
+
+impl std::fmt::Debug for Interruptible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Interruptible({:?})", self.inner)
+    }
+}
+
+impl Interruptible {
+    /// `inner`, and where a signal's exception is kept.
+    pub(crate) fn new(inner: Box<dyn LearningLaw>, error: ErrorSlot) -> Self {
+        Interruptible { inner, error }
+    }
+}
+
+impl LearningLaw for Interruptible {
+    fn update(
+        &mut self,
+        input: &UpdateInput<'_>,
+        model: &mut dyn NominalModel,
+        delta: &mut DMatrix<f64>,
+    ) -> Result<Learned, LearningError> {
+        if let Err(e) = Python::with_gil(|py| py.check_signals()) {
+            let message = format!("interrupted: {e}");
+            if let Ok(mut slot) = self.error.lock() {
+                slot.get_or_insert(e);
+            }
+            return Err(LearningError::new(StopRun(message)));
+        }
+        self.inner.update(input, model, delta)
+    }
+
+    fn learns(&self) -> bool {
+        self.inner.learns()
+    }
+
+    fn writes_estimate(&self) -> bool {
+        self.inner.writes_estimate()
+    }
+
+    fn carried(&self) -> Option<serde_json::Value> {
+        self.inner.carried()
+    }
+
+    fn restore(&mut self, carried: &serde_json::Value) -> Result<(), LearningError> {
+        self.inner.restore(carried)
     }
 }

@@ -14,7 +14,7 @@ use ::mj_ilc::scenario::{AntiWindup, ValidScenario};
 use ::mj_ilc::studies::checked_run::{self, DhatCheck};
 
 use crate::failure::Failure;
-use crate::law::PyLaw;
+use crate::law::{ErrorSlot, Interruptible, PyLaw};
 use crate::result::RunResult;
 use crate::scenario::Scenario;
 
@@ -51,14 +51,16 @@ pub(crate) fn run(
             "trace_every = 0: expected a whole number ≥ 1",
         ));
     }
-    let law = law.map(PyLaw::new).transpose()?;
-    let slot = law.as_ref().map(PyLaw::error_slot);
+    let slot = ErrorSlot::default();
+    let law = law.map(|l| PyLaw::new(l, Arc::clone(&slot))).transpose()?;
     let (s, config) = (scenario.inner.clone(), scenario.config.clone());
-    let outcome = py.allow_threads(move || run_scenario(s, config, law, trace_every, check));
+    let raised = Arc::clone(&slot);
+    let outcome =
+        py.allow_threads(move || run_scenario(s, config, law, raised, trace_every, check));
     let result = match outcome {
         Ok(result) => result,
         Err(Failure::Law(m)) => {
-            let raised = slot.and_then(|s| s.lock().ok().and_then(|mut e| e.take()));
+            let raised = slot.lock().ok().and_then(|mut e| e.take());
             return Err(raised.unwrap_or_else(|| Failure::Law(m).into()));
         }
         Err(f) => return Err(f.into()),
@@ -79,15 +81,21 @@ fn run_scenario(
     scenario: ValidScenario,
     config: Option<PathBuf>,
     law: Option<PyLaw>,
+    raised: ErrorSlot,
     trace_every: Option<usize>,
     check: DhatCheck,
 ) -> Result<RunResult, Failure> {
     let (scenario, arm, decided) = prepare(&scenario)?;
     let mut plan = scenario.plan(arm.info()).map_err(Failure::input)?;
-    if let Some(law) = law {
-        law_fits(&scenario, plan.controller.feedforward())?;
-        plan.controller = plan.controller.with_law(Box::new(law));
-    }
+    plan.controller = match law {
+        Some(law) => {
+            law_fits(&scenario, plan.controller.feedforward())?;
+            plan.controller.with_law(Box::new(law))
+        }
+        None => plan
+            .controller
+            .map_law(|own| Box::new(Interruptible::new(own, raised))),
+    };
     let label = scenario.run_label(config.as_deref());
     let scenario = scenario
         .with_absolute_model_paths()

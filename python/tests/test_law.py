@@ -105,3 +105,19 @@ def test_ctrl_c_ends_a_run_with_a_law_at_its_next_call():
     with pytest.raises(KeyboardInterrupt):
         mj_ilc.run(mj_ilc.Scenario().with_values({"iterations": 50}), law=law)
     assert len(law.calls) < 50
+
+
+def test_ctrl_c_ends_a_run_without_a_law_at_the_end_of_its_iteration():
+    import os
+    import signal
+    import threading
+    import time
+
+    # 500 iterations of the paper's arm take about 9 s here; SIGINT 0.1 s in must end the run
+    # at the end of the iteration it falls in (each about 18 ms), not when the run returns. The
+    # 3 s bound leaves a slow machine fifteen times the time that takes.
+    threading.Timer(0.1, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        mj_ilc.run(mj_ilc.Scenario().with_values({"iterations": 500}))
+    assert time.monotonic() - start < 3.0

@@ -58,3 +58,8 @@ def test_arm_info_reads_the_arm(in_repo):
     assert info["dt"] == pytest.approx(0.001)
     with pytest.raises(ValueError, match="nowhere.xml"):
         mj_ilc.arm_info("nowhere.xml")
+
+
+def test_a_plant_that_cannot_be_loaded_is_a_value_error_naming_it():
+    with pytest.raises(ValueError, match="nowhere.xml"):
+        mj_ilc.run(mj_ilc.Scenario().with_values({"plant.model": "nowhere.xml"}))

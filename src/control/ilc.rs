@@ -186,8 +186,17 @@ impl DobIlc {
 
     /// The same controller with `law` in place of its learning law (a law given in code, or
     /// written in another language); the learner's options and d̂ are kept.
-    pub fn with_law(mut self, law: Box<dyn LearningLaw>) -> Self {
-        self.learner.set_law(law);
+    pub fn with_law(self, law: Box<dyn LearningLaw>) -> Self {
+        self.map_law(|_| law)
+    }
+
+    /// The same controller with `wrap(law)` in place of its learning law: the law wrapped in
+    /// one that adds to each update (a check, a log) and passes the rest on.
+    pub fn map_law(
+        mut self,
+        wrap: impl FnOnce(Box<dyn LearningLaw>) -> Box<dyn LearningLaw>,
+    ) -> Self {
+        self.learner.map_law(wrap);
         self
     }
 

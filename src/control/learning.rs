@@ -156,6 +156,23 @@ impl LearningError {
 #[error("this learning law carries nothing from one update to the next")]
 pub struct NothingCarried;
 
+/// What holds a learner's place while [`Learner::map_law`] wraps its law: never updated.
+#[derive(Debug)]
+struct Taken;
+
+impl LearningLaw for Taken {
+    fn update(
+        &mut self,
+        _: &UpdateInput<'_>,
+        _: &mut dyn NominalModel,
+        _: &mut DMatrix<f64>,
+    ) -> Result<Learned, LearningError> {
+        Err(LearningError::new(StopRun(
+            "the learning law was taken away".into(),
+        )))
+    }
+}
+
 /// The sampled-data options applied around any law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LearningOptions {
@@ -240,9 +257,13 @@ impl Learner {
         true
     }
 
-    /// Puts `law` in place of the law.
-    pub(super) fn set_law(&mut self, law: Box<dyn LearningLaw>) {
-        self.law = law;
+    /// Puts `wrap(law)` in place of the law (the law itself, wrapped, or another).
+    pub(super) fn map_law(
+        &mut self,
+        wrap: impl FnOnce(Box<dyn LearningLaw>) -> Box<dyn LearningLaw>,
+    ) {
+        let law = std::mem::replace(&mut self.law, Box::new(Taken));
+        self.law = wrap(law);
     }
 
     /// Learns without regard to torque limits (a controller whose output is a reference).
