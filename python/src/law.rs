@@ -15,6 +15,14 @@ use crate::convert::{columns, matrix};
 /// Where the law's Python error waits for the caller, once the run has stopped.
 pub(crate) type ErrorSlot = Arc<Mutex<Option<PyErr>>>;
 
+/// Keeps `e` (the first error only) for the caller, and asks the run to stop with `message`.
+fn stop(slot: &ErrorSlot, e: PyErr, message: String) -> LearningError {
+    if let Ok(mut slot) = slot.lock() {
+        slot.get_or_insert(e);
+    }
+    LearningError::new(StopRun(message))
+}
+
 /// The Python object and the iteration it learns from next.
 pub(crate) struct PyLaw {
     law: Py<PyAny>,
@@ -91,10 +99,7 @@ impl LearningLaw for PyLaw {
         self.k += 1;
         Python::with_gil(|py| self.call(py, input, next)).map_err(|e| {
             let message = format!("law.update(k = {}) raised {e}", self.k);
-            if let Ok(mut slot) = self.error.lock() {
-                slot.get_or_insert(e);
-            }
-            LearningError::new(StopRun(message))
+            stop(&self.error, e, message)
         })?;
         Ok(Learned::default())
     }
@@ -134,10 +139,7 @@ impl LearningLaw for Interruptible {
     ) -> Result<Learned, LearningError> {
         if let Err(e) = Python::with_gil(|py| py.check_signals()) {
             let message = format!("interrupted: {e}");
-            if let Ok(mut slot) = self.error.lock() {
-                slot.get_or_insert(e);
-            }
-            return Err(LearningError::new(StopRun(message)));
+            return Err(stop(&self.error, e, message));
         }
         self.inner.update(input, model, delta)
     }
