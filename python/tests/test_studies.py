@@ -20,8 +20,14 @@ def test_the_lifted_prediction_equals_the_command_lines(cli, tmp_path):
     written.pop("mujoco_version")
     written.pop("scenario")
     assert got == written
-    # Lead 1 stabilises law (17) on the paper's arm for a larger η than lead 0.
-    assert len(got["leads"]) == 2
+    # What the lifted system says of law (17) (docs/theory/lifted.md): without a lead, the map's
+    # diagonal blocks are the identity, so ρ = 1 exactly whatever η; a lead of one sample puts ρ
+    # below 1 at the scenario's η and raises the largest η predicted to stay bounded.
+    lead0, lead1 = got["leads"]
+    assert (lead0["lead"], lead1["lead"]) == (0, 1)
+    assert lead0["at_scenario_eta"]["rho"] == 1.0
+    assert lead1["at_scenario_eta"]["rho"] < 1.0
+    assert lead1["eta_max_predicted"] > lead0["eta_max_predicted"]
 
 
 def test_a_learning_step_from_a_trace_equals_the_update_in_the_loop():
